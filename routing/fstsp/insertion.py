@@ -27,12 +27,19 @@ class Inserter:
     ----------
     data : Data
     n_exact : int
-        Options timed exactly per insertion.
+        At most this many options are timed exactly per insertion.
+    n_sure : int
+        After this many timed options, the next ones are timed only while
+        their estimate is below the best exact increase found: the estimate
+        is the increase when no wait changes, and the best option is the
+        first by estimate in most insertions (84 % on a 100-customer problem
+        with 3 drones, ``benchmarks/README.md``).
     """
 
-    def __init__(self, data: Data, n_exact: int = 6):
+    def __init__(self, data: Data, n_exact: int = 6, n_sure: int = 2):
         self.data = data
         self.n_exact = n_exact
+        self.n_sure = n_sure
         self.evaluations = 0
 
     def options(self, plan: Plan, timing: Timing, j: int, rng=None, noise: float = 0.0,
@@ -105,7 +112,8 @@ class Inserter:
         tried = 0
         pos = {n: p for p, n in enumerate(plan.route)}
         for est, kind, payload in self.options(plan, timing, j, rng, noise, limit=3 * self.n_exact):
-            if tried >= self.n_exact and best is not None:
+            if best is not None and (tried >= self.n_exact
+                                     or (tried >= self.n_sure and est >= best[1].makespan - timing.makespan)):
                 break
             if kind == "truck":
                 route = plan.route[:payload] + [j] + plan.route[payload:]

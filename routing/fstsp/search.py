@@ -23,6 +23,7 @@ from routing.fstsp import destroy
 from routing.fstsp.data import Data
 from routing.fstsp.insertion import Inserter
 from routing.fstsp.plan import Plan
+from routing.fstsp.route_moves import improve_route
 from routing.fstsp.timing import Timing
 from routing.stop import StoppingCriterion
 
@@ -59,6 +60,13 @@ class SearchParameters:
         through its truck customers and its drone customers re-inserted
         (:func:`routing.fstsp.construct.reroute`); after as many more, to the
         best plan with half of its customers re-inserted; and so on, alternating.
+    n_exact, n_sure : int
+        Options timed exactly per insertion: at most ``n_exact``, and beyond
+        ``n_sure`` only while their estimate can still beat the best timed one
+        (:class:`routing.fstsp.insertion.Inserter`).
+    polish_best : bool
+        Improve each new best plan's truck tour by 2-opt and or-opt moves that
+        keep its sorties (:func:`routing.fstsp.route_moves.improve_route`).
     """
 
     max_removed_share: float = 0.15
@@ -68,6 +76,9 @@ class SearchParameters:
     reaction: float = 0.15
     noise: float = 0.1
     restart_after: int = 200
+    n_exact: int = 6
+    n_sure: int = 2
+    polish_best: bool = True
 
 
 @dataclass
@@ -151,6 +162,8 @@ def alns(data: Data, plan: Plan, timing: Timing, stop: StoppingCriterion, rng: r
         score = 0.0
         key = hash(partial.key())
         if t.makespan < state.best_timing.makespan - 1e-6:
+            if params.polish_best:
+                partial, t = improve_route(data, inserter, partial, t)
             _new_best(state, partial, t, started, progress)
             current, cur_t = partial, t
             score = 3.0

@@ -68,14 +68,15 @@ def solve(problem: Problem, stop: StoppingCriterion | None = None, seed: int = 0
     if not isinstance(stop, StoppingCriterion):
         raise InputError(f"stop: expected a stopping criterion such as MaxRuntime(10), got {stop!r}")
     rng = random.Random(seed)
+    params = params or SearchParameters()
     data = Data(problem)
-    inserter = Inserter(data)
+    inserter = Inserter(data, params.n_exact, params.n_sure)
     stop.start()
     if initial is not None:
         plan, timing = _from_initial(data, inserter, initial)
     else:
         plan, timing = initial_plan(data, inserter, rng)
-    state = alns(data, plan, timing, stop, rng, inserter, params or SearchParameters(), started, progress)
+    state = alns(data, plan, timing, stop, rng, inserter, params, started, progress)
     best = state.best
     ev = evaluate(problem, best.to_solution(state.best_timing.order_strings(best.route)))
     searched = evaluate(problem, best.to_solution())
