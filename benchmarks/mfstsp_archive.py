@@ -9,6 +9,10 @@ of drone customers.  Writes ``mfstsp_archive.csv`` and ``mfstsp_archive.md``
 
     python -m benchmarks.mfstsp_archive --quick
     python -m benchmarks.mfstsp_archive --sizes 25,50,100 --vehicles 101,104 --uavs 1,2,3,4 --time-limit 30
+    python -m benchmarks.mfstsp_archive --sizes 25,50,100 --bound 60
+
+``--bound S`` adds the lower bound of :func:`routing.fstsp.bound.truck_work_bound`
+to each run: how far below the archived heuristic any plan can be at all.
 """
 
 from __future__ import annotations
@@ -46,6 +50,10 @@ class Run:
     runtime_s: float
     drone_customers: int
     iterations: int
+    bound_s: float | None = None
+    bound_optimal: bool | None = None
+    attainable_pct: float | None = None
+    gap_bound_pct: float | None = None
 
 
 def read_archive(path: Path) -> dict:
@@ -76,9 +84,10 @@ def problems_by_size(root: Path) -> dict[int, list[Path]]:
 
 
 def _solve_one(args) -> Run:
-    folder, size, vehicle, uavs, time_limit, seed, archive = args
+    folder, size, vehicle, uavs, time_limit, seed, archive, bound_limit = args
     from instances.mfstsp import read_problem
     from routing.fstsp import solve
+    from routing.fstsp.bound import truck_work_bound
     from routing.stop import MaxRuntime
 
     started = time.perf_counter()
@@ -92,18 +101,29 @@ def _solve_one(args) -> Run:
     def gap(ref):
         return None if ref is None or not math.isfinite(ms) else 100.0 * (ms - ref[0]) / ref[0]
 
-    return Run(folder.name, size, vehicle, uavs, ms, res.evaluation.feasible, ip[0] if ip else None,
-               ip[1] if ip else None, heur[0] if heur else None, gap(ip), gap(heur), runtime,
-               len(res.solution.sorties), res.statistics.iterations)
+    run = Run(folder.name, size, vehicle, uavs, ms, res.evaluation.feasible, ip[0] if ip else None,
+              ip[1] if ip else None, heur[0] if heur else None, gap(ip), gap(heur), runtime,
+              len(res.solution.sorties), res.statistics.iterations)
+    if bound_limit:
+        b = truck_work_bound(problem, bound_limit)
+        run.bound_s, run.bound_optimal = b.bound_s, b.optimal
+        run.gap_bound_pct = 100.0 * (ms - b.bound_s) / b.bound_s
+        if heur:
+            run.attainable_pct = 100.0 * (b.bound_s - heur[0]) / heur[0]
+    return run
 
 
 def run(sizes=(8, 10, 25, 50, 100), vehicles=(101, 102, 103, 104), uavs=(1, 2, 3, 4), time_limit_s=None,
         out: Path | None = None, quick: bool = False, data: Path = DATA, workers: int = 2, seed: int = 0,
-        max_problems: int | None = None) -> list[Run]:
+        max_problems: int | None = None, bound_time_limit_s: float = 0.0) -> list[Run]:
     """Run the benchmark; returns the runs and writes the CSV and markdown files to ``out`` (if given).
 
     ``quick``: 3 problems per size, vehicles 101 and 104, time limits a fifth of the default.
     ``time_limit_s``: search time of every run [s] (default :data:`DEFAULT_TIME_LIMIT_S` by size).
+    ``bound_time_limit_s``: if positive, each run also gets the lower bound of
+    :func:`routing.fstsp.bound.truck_work_bound` (CP-SAT limited to this many
+    seconds, not counted in the run time): ``attainable_pct`` is the bound's
+    gap to the archived heuristic, the best gap any plan can have.
     """
     archive = read_archive(data / "performance_summary_archive.csv")
     by_size = problems_by_size(data / "Problems")
@@ -117,7 +137,7 @@ def run(sizes=(8, 10, 25, 50, 100), vehicles=(101, 102, 103, 104), uavs=(1, 2, 3
         for folder in folders:
             for v in vehicles:
                 for k in uavs:
-                    jobs.append((folder, size, v, k, limit, seed, archive))
+                    jobs.append((folder, size, v, k, limit, seed, archive, bound_time_limit_s))
     if workers > 1:
         with ProcessPoolExecutor(workers) as pool:
             runs = list(pool.map(_solve_one, jobs))
@@ -149,8 +169,15 @@ def summary(runs: list[Run]) -> list[dict]:
             "mean_runtime_s": statistics.fmean(r.runtime_s for r in g),
             "max_runtime_s": max(r.runtime_s for r in g),
             "mean_drone_customers": statistics.fmean(r.drone_customers for r in g),
+            "mean_attainable_pct": _mean_of(g, "attainable_pct"),
+            "mean_gap_bound_pct": _mean_of(g, "gap_bound_pct"),
         })
     return rows
+
+
+def _mean_of(runs: list[Run], field: str) -> float | None:
+    values = [getattr(r, field) for r in runs]
+    return statistics.fmean(values) if values and all(v is not None for v in values) else None
 
 
 def _fmt(x, digits=2):
@@ -172,19 +199,25 @@ def write(runs: list[Run], out: Path) -> None:
             w.writerow(asdict(r))
     lines = ["# mFSTSP archive benchmark", "",
              "Gaps are (ours − archived) / archived in %; negative = we are better. "
-             "Optimum found counts runs within 1e-4 % of a proven IP optimum.", "",
+             "Optimum found counts runs within 1e-4 % of a proven IP optimum. "
+             "Attainable: (lower bound − archived heuristic) / archived heuristic in %, the best gap any plan "
+             "can reach (routing.fstsp.bound); gap to bound: (ours − bound) / bound in %.", "",
              "| customers | vehicle | UAVs | runs | feasible | mean gap to IP % | optimum found | "
-             "mean gap to heuristic % | worst gap to heuristic % | mean time s | max time s | drone customers |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "mean gap to heuristic % | worst gap to heuristic % | attainable % | gap to bound % | "
+             "mean time s | max time s | drone customers |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for s in summary(runs):
         lines.append("| " + " | ".join(_fmt(s[k]) for k in ("customers", "vehicle", "uavs", "runs", "feasible",
                      "mean_gap_ip_pct", "optimum_found", "mean_gap_heuristic_pct", "worst_gap_heuristic_pct",
-                     "mean_runtime_s", "max_runtime_s", "mean_drone_customers")) + " |")
-    lines += ["", "## Runs", "", "| problem | customers | vehicle | UAVs | ours s | IP s | heuristic s | gap IP % | "
-              "gap heuristic % | time s | drone customers |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+                     "mean_attainable_pct", "mean_gap_bound_pct", "mean_runtime_s", "max_runtime_s",
+                     "mean_drone_customers")) + " |")
+    lines += ["", "## Runs", "", "| problem | customers | vehicle | UAVs | ours s | IP s | heuristic s | bound s | "
+              "gap IP % | gap heuristic % | attainable % | time s | drone customers |",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in runs:
         lines.append("| " + " | ".join(_fmt(x) for x in (r.problem, r.customers, r.vehicle, r.uavs, r.makespan_s,
-                     r.ip_s, r.heuristic_s, r.gap_ip_pct, r.gap_heuristic_pct, r.runtime_s, r.drone_customers)) + " |")
+                     r.ip_s, r.heuristic_s, r.bound_s, r.gap_ip_pct, r.gap_heuristic_pct, r.attainable_pct,
+                     r.runtime_s, r.drone_customers)) + " |")
     (out / "mfstsp_archive.md").write_text("\n".join(lines) + "\n")
 
 
@@ -204,9 +237,11 @@ def main(argv=None) -> None:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--data", type=Path, default=DATA)
     ap.add_argument("--out", type=Path, default=Path("benchmarks/out/mfstsp-archive"))
+    ap.add_argument("--bound", type=float, default=0.0, metavar="S",
+                    help="also compute the lower bound of routing.fstsp.bound per run, CP-SAT limited to S seconds")
     args = ap.parse_args(argv)
-    runs = run(args.sizes, args.vehicles, args.uavs, args.time_limit, args.out, args.quick, args.data,
-               args.workers, args.seed, args.problems)
+    run(args.sizes, args.vehicles, args.uavs, args.time_limit, args.out, args.quick, args.data,
+        args.workers, args.seed, args.problems, args.bound)
     print((args.out / "mfstsp_archive.md").read_text().split("## Runs")[0])
 
 

@@ -31,7 +31,8 @@ from ortools.sat.python import cp_model
 from energy.errors import InputError
 from routing.evaluate import evaluate
 from routing.fstsp import exact_dp, exact_model
-from routing.fstsp.exact_model import Model, TypeData, drone_types, floor_units
+from routing.fstsp.bound import held_times
+from routing.fstsp.exact_model import Model, drone_types, floor_units
 from routing.fstsp.exact_tsp import chain_lower_bound, truck_only_tour
 from routing.problem import Problem
 from routing.result import SolveResult, Statistics
@@ -117,7 +118,7 @@ def solve_exact(problem: Problem, time_limit_s: float = 60.0, warm_start=None,
     offer(Solution(truck_only_tour(problem)), "truck-only tour")
     if warm_start is not None:
         offer(getattr(warm_start, "solution", warm_start), "warm start")
-    bound = min(chain_lower_bound(problem, _chain_cost(problem, types)), best_eval.makespan_s)
+    bound = min(chain_lower_bound(problem, _chain_cost(problem)), best_eval.makespan_s)
     closed, branches = False, 0
     use_dp = method == "dp" or (method == "auto" and exact_dp.supports(problem))
     if use_dp and deadline > time.perf_counter():
@@ -169,27 +170,10 @@ def solve_exact(problem: Problem, time_limit_s: float = 60.0, warm_start=None,
                        runtime, stats)
 
 
-def _chain_cost(problem: Problem, types: list[TypeData]) -> dict[int, float]:
-    """Least time the truck's chain spends on a sortie serving each customer [s] (see :func:`chain_lower_bound`).
-
-    With ``require_driver`` the driver does the launch and the recovery (those
-    at the depots only when the truck is there, depot launches only when they
-    hold it); otherwise the delivery runs
-    beside them and nothing is counted.
-    """
-    rules = problem.rules
-    c1 = problem.end_depot
-    out: dict[int, float] = {}
-    for t in types:
-        for i, j, k in t.candidates:
-            if not rules.require_driver:
-                cost = 0.0
-            else:
-                holds = rules.require_truck_at_depot and rules.depot_launch_holds_truck
-                cost = (t.launch_s[i] if holds or i != 0 else 0.0) + \
-                       (t.recovery_s if rules.require_truck_at_depot or k != c1 else 0.0)
-            out[j] = min(out.get(j, math.inf), float(cost))
-    return out
+def _chain_cost(problem: Problem) -> dict[int, float]:
+    """Least time the truck's chain spends on a sortie serving each customer [s] (see :func:`chain_lower_bound`)."""
+    h = held_times(problem)[0]
+    return {j: float(h[j]) for j in range(1, problem.end_depot) if math.isfinite(h[j])}
 
 
 class _Recorder(cp_model.CpSolverSolutionCallback):
