@@ -56,6 +56,16 @@ def test_solve_exact_reports_a_bound(capsys):
     assert doc["bound_s"] <= doc["objective_s"] + 1e-6
 
 
+def test_solve_heuristic_with_a_bound(capsys):
+    status, text, _ = run(capsys, "solve", examples_path("small-8"), "--time-limit", "1", "--drones", "2",
+                          "--bound", "10", "--json", "--quiet")
+    doc = json.loads(text)
+    assert status == 0 and doc["feasible"]
+    assert 0.5 * doc["objective_s"] < doc["bound_s"] <= doc["objective_s"]
+    assert doc["status"] in ("optimal", "feasible")
+    assert (doc["status"] == "optimal") == (doc["bound_s"] >= doc["objective_s"] * (1 - 1e-6))
+
+
 def test_solve_multitrip_cheng(capsys):
     path = shared_path("data", "cheng_drp_a", "Set_A1_Cust_10_1.txt")
     status, text, _ = run(capsys, "solve", path, "--problem", "multitrip", "--time-limit", "20", "--json")
@@ -69,6 +79,7 @@ def test_solve_multitrip_cheng(capsys):
     (["--time-limit", "-1"], "--time-limit must be positive"),
     (["--drones", "0"], "--drones must be at least 1"),
     (["--problem", "fstsp", "--drones", "2"], "--problem fstsp has one drone"),
+    (["--bound", "0", "--time-limit", "1"], "--bound must be a positive time limit"),
 ])
 def test_solve_bad_options(capsys, argv, needle):
     status, out, err = run(capsys, "solve", examples_path("small-8"), *argv)

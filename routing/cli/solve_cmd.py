@@ -27,6 +27,8 @@ def add_parser(sub) -> None:
     q.add_argument("--out", default=None, help="write the solution as truckdrone JSON")
     q.add_argument("--write-mfstsp-solution", default=None, help="write Murray & Raj's tbl_solutions layout")
     q.add_argument("--plot", default=None, help="PNG map of the plan")
+    q.add_argument("--bound", type=float, default=None, metavar="S",
+                   help="also compute a lower bound on the makespan (routing.fstsp.bound), CP-SAT limited to S s")
     q.add_argument("--quiet", action="store_true", help="no progress on stderr")
     q.add_argument("--json", action="store_true")
     q.set_defaults(func=cmd_solve)
@@ -45,9 +47,28 @@ def _progress(enabled: bool):
     return report
 
 
+def _with_bound(problem, result, time_limit_s: float):
+    """``result`` with the larger of its bound and :func:`routing.fstsp.bound.truck_work_bound`'s.
+
+    A plan within 1e-6 (relative) of the bound is reported optimal.
+    """
+    from dataclasses import replace
+
+    from routing.fstsp.bound import truck_work_bound
+
+    b = truck_work_bound(problem, time_limit_s).bound_s
+    bound = b if result.bound_s is None else max(b, result.bound_s)
+    status = result.status
+    if result.solution is not None and result.objective_s - bound <= 1e-6 * result.objective_s:
+        status = "optimal"
+    return replace(result, bound_s=min(bound, result.objective_s), status=status)
+
+
 def cmd_solve(args):
     if args.time_limit is not None and not args.time_limit > 0:
         raise InputError(f"--time-limit must be positive, got {args.time_limit}")
+    if args.bound is not None and not args.bound > 0:
+        raise InputError(f"--bound must be a positive time limit [s], got {args.bound}")
     if args.problem_kind == "multitrip":
         from routing.cli.solve_multitrip import run
 
@@ -69,6 +90,8 @@ def cmd_solve(args):
         result = solve(problem, stop=MaxRuntime(args.time_limit), seed=args.seed, progress=progress)
     if progress and sys.stderr.isatty():
         print(file=sys.stderr)
+    if args.bound is not None:
+        result = _with_bound(problem, result, args.bound)
     if result.solution is None:
         return {"objective_s": None, "feasible": False, "status": result.status, "bound_s": result.bound_s,
                 "runtime_s": result.runtime_s, "truck_route": [], "sorties": [],
