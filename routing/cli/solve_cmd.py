@@ -72,6 +72,8 @@ def cmd_solve(args):
     if args.problem_kind == "multitrip":
         from routing.cli.solve_multitrip import run
 
+        if args.bound is not None:
+            raise InputError("--bound applies to FSTSP / mFSTSP problems, not to --problem multitrip")
         args.problem_path = args.problem
         return run(args)
     problem = load_problem(args.problem, args.format, args.vehicles, args.drones, args.energy,
