@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import sys
-from pathlib import Path
 
 from energy.errors import InputError
 from routing.cli.loading import FORMATS, load_problem
