@@ -8,7 +8,6 @@ live in the folder's parent (``Problems/``) or next to it.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from pathlib import Path
 

@@ -122,9 +122,6 @@ def compute(data: Data, route, sorties, orders=None, base: Timing | None = None,
     c1 = data.c1
     tau = data.tau_list
     serv = data.service_list
-    didx = data.drone_index
-    drones = data.drones
-    lag_end = data.lag_at_end
     window = data.window
     at_depot = rules.require_truck_at_depot
     driver = rules.require_driver
