@@ -35,6 +35,10 @@ class StoppingCriterion:
         """Estimated progress in [0, 1] (for temperature schedules); 0 when unknown."""
         return 0.0
 
+    def remaining_s(self) -> float:
+        """Wall time left [s]; ``inf`` for criteria without a clock."""
+        return math.inf
+
 
 def _positive(name: str, value, integer: bool) -> None:
     ok = isinstance(value, (int, float)) and not isinstance(value, bool) and value >= 0 and math.isfinite(value)
@@ -65,6 +69,11 @@ class MaxRuntime(StoppingCriterion):
         if self._start is None or self.seconds == 0:
             return 0.0 if self.seconds else 1.0
         return min((time.perf_counter() - self._start) / self.seconds, 1.0)
+
+    def remaining_s(self) -> float:
+        if self._start is None:
+            return self.seconds
+        return max(self.seconds - (time.perf_counter() - self._start), 0.0)
 
 
 class MaxIterations(StoppingCriterion):
@@ -125,3 +134,36 @@ class MultipleCriteria(StoppingCriterion):
 
     def fraction_done(self) -> float:
         return max(c.fraction_done() for c in self.criteria)
+
+    def remaining_s(self) -> float:
+        return min(c.remaining_s() for c in self.criteria)
+
+
+class Phase(StoppingCriterion):
+    """The stretch ``[begin, end)`` of another criterion's progress, for searches run in phases.
+
+    Stops when ``stop`` does or when its :meth:`fraction_done` reaches
+    ``end``; reports its own progress from 0 to 1 over the stretch.  A
+    criterion that reports no progress (``NoImprovement`` alone) ends only
+    the phase in which it stops, and every later phase at once.
+    """
+
+    def __init__(self, stop: StoppingCriterion, begin: float, end: float):
+        if not 0.0 <= begin < end <= 1.0:
+            raise InputError(f"Phase: need 0 <= begin < end <= 1, got {begin!r}, {end!r}")
+        self.stop, self.begin, self.end = stop, float(begin), float(end)
+
+    def __call__(self, best: float) -> bool:
+        # the stretch is checked first, so that a phase's last check does not use up an iteration
+        return self.stop.fraction_done() >= self.end or self.stop(best)
+
+    def fraction_done(self) -> float:
+        f = (self.stop.fraction_done() - self.begin) / (self.end - self.begin)
+        return min(max(f, 0.0), 1.0)
+
+    def remaining_s(self) -> float:
+        whole = self.stop.remaining_s()
+        left = 1.0 - self.stop.fraction_done()
+        if not math.isfinite(whole) or left <= 0:
+            return whole if left > 0 else 0.0
+        return whole * (self.end - self.stop.fraction_done()) / left

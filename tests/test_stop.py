@@ -3,7 +3,7 @@
 import pytest
 
 from energy.errors import InputError
-from routing.stop import MaxIterations, MaxRuntime, MultipleCriteria, NoImprovement
+from routing.stop import MaxIterations, MaxRuntime, MultipleCriteria, NoImprovement, Phase
 
 
 def test_max_iterations_counts_calls():
@@ -36,3 +36,30 @@ def test_or_combines_and_flattens():
 def test_bad_values_are_input_errors(make):
     with pytest.raises(InputError):
         make()
+
+
+def test_phases_split_an_iteration_budget_without_losing_iterations():
+    stop = MaxIterations(10)
+    counts = []
+    for x in range(2):
+        phase = Phase(stop, x / 2, (x + 1) / 2)
+        n = 0
+        while not phase(0.0):
+            n += 1
+            assert 0.0 <= phase.fraction_done() <= 1.0
+        counts.append(n)
+    assert counts == [5, 5]
+
+
+def test_phase_of_a_runtime_reports_its_own_time_left():
+    stop = MaxRuntime(100)
+    stop.start()
+    first = Phase(stop, 0.0, 0.5)
+    assert 49.0 < first.remaining_s() <= 50.0
+    assert Phase(MaxIterations(5), 0.0, 0.5).remaining_s() == float("inf")
+
+
+@pytest.mark.parametrize("begin, end", [(0.5, 0.5), (-0.1, 0.5), (0.2, 1.5)])
+def test_phase_bounds_are_checked(begin, end):
+    with pytest.raises(InputError, match="Phase: need 0 <= begin < end <= 1"):
+        Phase(MaxIterations(5), begin, end)

@@ -115,7 +115,8 @@ def busy_times(problem: Problem) -> np.ndarray:
     return out
 
 
-def truck_work_bound(problem: Problem, time_limit_s: float = 60.0, workers: int = 1) -> Bound:
+def truck_work_bound(problem: Problem, time_limit_s: float = 60.0, workers: int = 1, fleet: bool = True,
+                     deterministic: bool = False) -> Bound:
     """Lower bound on the makespan of ``problem`` (see the module docstring).
 
     Parameters
@@ -132,6 +133,12 @@ def truck_work_bound(problem: Problem, time_limit_s: float = 60.0, workers: int 
         ``linearization_level = 2``, i.e. circuit cuts) proves the relaxation of
         Murray & Raj's 100-customer problems in seconds; with two workers
         the LP worker is not among them and the bound stays weak.
+    fleet : bool
+        Run the second stage (the fleet's busy time); without it the bound is
+        the truck's work alone.
+    deterministic : bool
+        ``time_limit_s`` is CP-SAT's deterministic time (a result that does
+        not depend on the machine's speed) rather than wall time.
     """
     started = time.perf_counter()
     n = problem.truck_time_s.shape[0]
@@ -167,8 +174,8 @@ def truck_work_bound(problem: Problem, time_limit_s: float = 60.0, workers: int 
     held = sum(int(np.floor(h[j] * SCALE)) * y for j, y in loop.items() if np.isfinite(h[j]))
     work = travel + served + held
     m.Minimize(work)
-    first = _solve(m, loop, time_limit_s, workers)
-    if first.status != cp_model.OPTIMAL or not problem.uavs:
+    first = _solve(m, loop, time_limit_s, workers, deterministic)
+    if first.status != cp_model.OPTIMAL or not problem.uavs or not fleet:
         return _result(first, loop, first.bound, time.perf_counter() - started)
     # second stage: the fleet's busy time, started from the first stage's plan
     busy = busy_times(problem)
@@ -181,7 +188,7 @@ def truck_work_bound(problem: Problem, time_limit_s: float = 60.0, workers: int 
     for j, y in loop.items():
         m.AddHint(y, first.values[j])
     remaining = time_limit_s - (time.perf_counter() - started)
-    second = _solve(m, loop, remaining, workers) if remaining > 0 else first
+    second = _solve(m, loop, remaining, workers, deterministic) if remaining > 0 else first
     best = second if second.status in (cp_model.OPTIMAL, cp_model.FEASIBLE) else first
     return _result(best, loop, max(first.bound, second.bound), time.perf_counter() - started)
 
@@ -194,9 +201,12 @@ class _Stage:
     values: dict
 
 
-def _solve(m: cp_model.CpModel, loop: dict, time_limit_s: float, workers: int) -> _Stage:
+def _solve(m: cp_model.CpModel, loop: dict, time_limit_s: float, workers: int, deterministic: bool) -> _Stage:
     solver = cp_model.CpSolver()
-    solver.parameters.max_time_in_seconds = float(time_limit_s)
+    if deterministic:
+        solver.parameters.max_deterministic_time = float(time_limit_s)
+    else:
+        solver.parameters.max_time_in_seconds = float(time_limit_s)
     solver.parameters.num_search_workers = int(workers)
     solver.parameters.linearization_level = 2
     status = solver.Solve(m)

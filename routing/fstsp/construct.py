@@ -58,6 +58,30 @@ def reroute(data: Data, inserter: Inserter, plan: Plan, time_limit_s: float, sol
     return new, timing
 
 
+def relaxed_plan(data: Data, inserter: Inserter, rng: random.Random, time_limit_s: float,
+                 deterministic: bool = False, solution_limit: int = 100) -> tuple[Plan, Timing]:
+    """A tour through the truck stops of the truck-work relaxation (:mod:`routing.fstsp.bound`), the others inserted.
+
+    The relaxation chooses the stops that minimise the truck's own work when
+    drones never keep it waiting; its customers off the truck are inserted at
+    their best timed places (on the truck where no sortie fits), then each
+    customer is moved once more (:func:`routing.fstsp.search.improve_each`).
+    ``deterministic``: ``time_limit_s`` is CP-SAT's deterministic time, so
+    that the plan does not depend on the machine's speed.
+    """
+    from routing.fstsp.bound import truck_work_bound
+
+    found = truck_work_bound(data.problem, time_limit_s, fleet=False, deterministic=deterministic)
+    route = truck_tour(data.tau, list(found.truck_stops), 0, data.c1, max(time_limit_s, 1.0), solution_limit)
+    plan = Plan(route, [])
+    timing = compute(data, plan.route, plan.sorties)
+    rest = [j for j in range(1, data.c1) if j not in set(found.truck_stops)]
+    rng.shuffle(rest)
+    for j in rest:
+        plan, timing = inserter.insert(plan, timing, j)
+    return improve_each(data, inserter, plan, timing)
+
+
 def initial_plan(data: Data, inserter: Inserter, rng: random.Random, time_limit_s: float = 5.0,
                  solution_limit: int = 100) -> tuple[Plan, Timing]:
     """OR-Tools tour, the savings moves, a new tour through the truck customers left, the savings moves again.

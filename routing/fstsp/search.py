@@ -67,6 +67,12 @@ class SearchParameters:
     polish_best : bool
         Improve each new best plan's truck tour by 2-opt and or-opt moves that
         keep its sorties (:func:`routing.fstsp.route_moves.improve_route`).
+    relaxation_time_s : float
+        If positive, the second half of the run starts from the truck stops of
+        the truck-work relaxation (:func:`routing.fstsp.construct.relaxed_plan`,
+        CP-SAT limited to this many seconds and to half the phase's time left;
+        deterministic time when the stopping criterion has no clock).  0: one
+        search from the savings construction.
     """
 
     max_removed_share: float = 0.15
@@ -79,6 +85,7 @@ class SearchParameters:
     n_exact: int = 6
     n_sure: int = 2
     polish_best: bool = True
+    relaxation_time_s: float = 10.0
 
 
 @dataclass

@@ -2,22 +2,23 @@
 
 from __future__ import annotations
 
+import math
 import random
 import time
 
 from energy.errors import InputError
 from routing.evaluate import evaluate
 from routing.fstsp import destroy
-from routing.fstsp.construct import initial_plan
+from routing.fstsp.construct import initial_plan, relaxed_plan
 from routing.fstsp.data import Data
 from routing.fstsp.insertion import Inserter
 from routing.fstsp.plan import Plan
-from routing.fstsp.search import SearchParameters, alns
+from routing.fstsp.search import SearchParameters, SearchState, alns
 from routing.fstsp.timing import compute
 from routing.problem import Problem
 from routing.result import SolveResult, Statistics
 from routing.solution import Solution
-from routing.stop import MaxRuntime, StoppingCriterion
+from routing.stop import MaxRuntime, Phase, StoppingCriterion
 
 
 def _from_initial(data: Data, inserter: Inserter, solution: Solution):
@@ -38,9 +39,54 @@ def _from_initial(data: Data, inserter: Inserter, solution: Solution):
     return plan, timing
 
 
+def _two_starts(data: Data, inserter: Inserter, stop: StoppingCriterion, rng: random.Random,
+                params: SearchParameters, started: float, progress) -> SearchState:
+    """The search from the savings construction, then (second half) from the truck-work relaxation; the best of both."""
+    phases = [initial_plan]
+    if params.relaxation_time_s > 0:
+        phases.append(None)
+    best = None
+    for x, make in enumerate(phases):
+        phase = Phase(stop, x / len(phases), (x + 1) / len(phases)) if len(phases) > 1 else stop
+        if make is None:
+            left = phase.remaining_s()
+            if math.isfinite(left):
+                plan, timing = relaxed_plan(data, inserter, rng, min(params.relaxation_time_s, 0.5 * left))
+            else:
+                plan, timing = relaxed_plan(data, inserter, rng, params.relaxation_time_s, deterministic=True)
+        else:
+            plan, timing = make(data, inserter, rng)
+        state = alns(data, plan, timing, phase, rng, inserter, params, started,
+                     progress if best is None else _better_than(progress, best.best_timing.makespan))
+        if best is None:
+            best = state
+            continue
+        best.iterations += state.iterations
+        if state.best_timing.makespan < best.best_timing.makespan - 1e-9:
+            best.best, best.best_timing, best.time_to_best_s = state.best, state.best_timing, state.time_to_best_s
+            best.trace += [(t, v) for t, v in state.trace if v < best.trace[-1][1] - 1e-9]
+    return best
+
+
+def _better_than(progress, level: float):
+    """``progress`` called only for plans better than ``level``."""
+    if progress is None:
+        return None
+
+    def report(p):
+        if p.best_s < level - 1e-9:
+            progress(p)
+    return report
+
+
 def solve(problem: Problem, stop: StoppingCriterion | None = None, seed: int = 0, initial: Solution | None = None,
           progress=None, params: SearchParameters | None = None) -> SolveResult:
-    """Plan one truck and its drones: OR-Tools tour, savings moves, then adaptive large-neighbourhood search.
+    """Plan one truck and its drones: adaptive large-neighbourhood search from two starts.
+
+    The first half of the run (by the stopping criterion's progress) starts
+    from an OR-Tools tour improved by savings moves, the second from the truck
+    stops of the truck-work relaxation (:mod:`routing.fstsp.bound`); the
+    better plan is returned.
 
     Parameters
     ----------
@@ -74,9 +120,9 @@ def solve(problem: Problem, stop: StoppingCriterion | None = None, seed: int = 0
     stop.start()
     if initial is not None:
         plan, timing = _from_initial(data, inserter, initial)
+        state = alns(data, plan, timing, stop, rng, inserter, params, started, progress)
     else:
-        plan, timing = initial_plan(data, inserter, rng)
-    state = alns(data, plan, timing, stop, rng, inserter, params, started, progress)
+        state = _two_starts(data, inserter, stop, rng, params, started, progress)
     best = state.best
     ev = evaluate(problem, best.to_solution(state.best_timing.order_strings(best.route)))
     searched = evaluate(problem, best.to_solution())
