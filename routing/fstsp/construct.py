@@ -75,7 +75,8 @@ def relaxed_plan(data: Data, inserter: Inserter, rng: random.Random, time_limit_
     route = truck_tour(data.tau, list(found.truck_stops), 0, data.c1, max(time_limit_s, 1.0), solution_limit)
     plan = Plan(route, [])
     timing = compute(data, plan.route, plan.sorties)
-    rest = [j for j in range(1, data.c1) if j not in set(found.truck_stops)]
+    on_truck = set(found.truck_stops)
+    rest = [j for j in range(1, data.c1) if j not in on_truck]
     rng.shuffle(rest)
     for j in rest:
         plan, timing = inserter.insert(plan, timing, j)

@@ -42,29 +42,22 @@ def _from_initial(data: Data, inserter: Inserter, solution: Solution):
 def _two_starts(data: Data, inserter: Inserter, stop: StoppingCriterion, rng: random.Random,
                 params: SearchParameters, started: float, progress) -> SearchState:
     """The search from the savings construction, then (second half) from the truck-work relaxation; the best of both."""
-    phases = [initial_plan]
-    if params.relaxation_time_s > 0:
-        phases.append(None)
-    best = None
-    for x, make in enumerate(phases):
-        phase = Phase(stop, x / len(phases), (x + 1) / len(phases)) if len(phases) > 1 else stop
-        if make is None:
-            left = phase.remaining_s()
-            if math.isfinite(left):
-                plan, timing = relaxed_plan(data, inserter, rng, min(params.relaxation_time_s, 0.5 * left))
-            else:
-                plan, timing = relaxed_plan(data, inserter, rng, params.relaxation_time_s, deterministic=True)
-        else:
-            plan, timing = make(data, inserter, rng)
-        state = alns(data, plan, timing, phase, rng, inserter, params, started,
-                     progress if best is None else _better_than(progress, best.best_timing.makespan))
-        if best is None:
-            best = state
-            continue
-        best.iterations += state.iterations
-        if state.best_timing.makespan < best.best_timing.makespan - 1e-9:
-            best.best, best.best_timing, best.time_to_best_s = state.best, state.best_timing, state.time_to_best_s
-            best.trace += [(t, v) for t, v in state.trace if v < best.trace[-1][1] - 1e-9]
+    plan, timing = initial_plan(data, inserter, rng)
+    if params.relaxation_time_s <= 0:
+        return alns(data, plan, timing, stop, rng, inserter, params, started, progress)
+    best = alns(data, plan, timing, Phase(stop, 0.0, 0.5), rng, inserter, params, started, progress)
+    second = Phase(stop, 0.5, 1.0)
+    left = second.remaining_s()
+    if math.isfinite(left):
+        plan, timing = relaxed_plan(data, inserter, rng, min(params.relaxation_time_s, 0.5 * left))
+    else:
+        plan, timing = relaxed_plan(data, inserter, rng, params.relaxation_time_s, deterministic=True)
+    state = alns(data, plan, timing, second, rng, inserter, params, started,
+                 _better_than(progress, best.best_timing.makespan))
+    best.iterations += state.iterations
+    if state.best_timing.makespan < best.best_timing.makespan - 1e-9:
+        best.best, best.best_timing, best.time_to_best_s = state.best, state.best_timing, state.time_to_best_s
+        best.trace += [(t, v) for t, v in state.trace if v < best.trace[-1][1] - 1e-9]
     return best
 
 
