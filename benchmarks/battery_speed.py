@@ -20,12 +20,12 @@ import time
 
 import numpy as np
 
-from energy import get_model, preset
-from energy.lipo import LipoBattery, baek2018_pack
-from energy.specs import Battery
-from energy.task_table import PAPER_SPEEDS_M_S, SocTable, task_profile
-from energy.tasks import TaskPlanner, heaviest_longest_first
-from instances.tasks_csv import EXAMPLES, read_tasks_csv
+from truckdrone.energy import get_model, preset
+from truckdrone.energy.lipo import LipoBattery, baek2018_pack
+from truckdrone.energy.specs import Battery
+from truckdrone.energy.task_table import PAPER_SPEEDS_M_S, SocTable, task_profile
+from truckdrone.energy.tasks import TaskPlanner, heaviest_longest_first
+from truckdrone.instances.tasks_csv import EXAMPLES, read_tasks_csv
 
 
 def _rate(fn, min_time_s: float = 0.5) -> float:

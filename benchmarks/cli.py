@@ -12,8 +12,8 @@ import json
 import sys
 from typing import Callable
 
-from energy.errors import InputError
-from benchmarks.sweep import EXECUTORS, SweepError
+from truckdrone.energy.errors import InputError
+from truckdrone.benchmarks.sweep import EXECUTORS, SweepError
 
 
 def add_run_arguments(parser: argparse.ArgumentParser, default_out: str) -> None:

@@ -31,12 +31,12 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from benchmarks.cli import benchmark_main
-from benchmarks.sweep import run_sweep
-from benchmarks.zhang_quotes import LARGE, PAPER_MODELS, SMALL, as_computed, quote_rows
-from energy import get_model, model_names, preset
-from energy.errors import InputError
-from energy.registry import model_class
+from truckdrone.benchmarks.cli import benchmark_main
+from truckdrone.benchmarks.sweep import run_sweep
+from truckdrone.benchmarks.zhang_quotes import LARGE, PAPER_MODELS, SMALL, as_computed, quote_rows
+from truckdrone.energy import get_model, model_names, preset
+from truckdrone.energy.errors import InputError
+from truckdrone.energy.registry import model_class
 
 DRONES = (SMALL, LARGE)
 VARIANTS = ("stated", "computed")

@@ -21,9 +21,9 @@ import time
 
 import numpy as np
 
-from energy import get_model, preset
-from energy.cache import CachedModel
-from energy.profile import FlightProfile, SegmentKind
+from truckdrone.energy import get_model, preset
+from truckdrone.energy.cache import CachedModel
+from truckdrone.energy.profile import FlightProfile, SegmentKind
 
 CASES = (("r3", "zhang-small", 3_000.0), ("mfstsp-nonlinear", "matternet-m2", 6_000.0))
 """(model, drone preset, side of the square service area [m]) of each case."""

@@ -37,15 +37,15 @@ from pathlib import Path
 
 import pandas as pd
 
-from benchmarks.cli import benchmark_main
-from benchmarks.problems import data_dir
-from benchmarks.sweep import run_sweep
-from energy.errors import InputError
-from instances import mfstsp, murray_chu
-from instances.mfstsp_solution import read_solution
-from routing.evaluate import evaluate
-from routing.fstsp.exact import solve_exact
-from routing.solution import Solution, Sortie
+from truckdrone.benchmarks.cli import benchmark_main
+from truckdrone.benchmarks.problems import data_dir
+from truckdrone.benchmarks.sweep import run_sweep
+from truckdrone.energy.errors import InputError
+from truckdrone.instances import mfstsp, murray_chu
+from truckdrone.instances.mfstsp_solution import read_solution
+from truckdrone.routing.evaluate import evaluate
+from truckdrone.routing.fstsp.exact import solve_exact
+from truckdrone.routing.solution import Solution, Sortie
 
 ARCHIVE_TOL_S = 0.02
 """Archived schedules start some serialised operations up to 11 ms early (specs/mfstsp.md §7)."""

@@ -85,10 +85,10 @@ def problems_by_size(root: Path) -> dict[int, list[Path]]:
 
 def _solve_one(args) -> Run:
     folder, size, vehicle, uavs, time_limit, seed, archive, bound_limit = args
-    from instances.mfstsp import read_problem
-    from routing.fstsp import solve
-    from routing.fstsp.bound import truck_work_bound
-    from routing.stop import MaxRuntime
+    from truckdrone.instances.mfstsp import read_problem
+    from truckdrone.routing.fstsp import solve
+    from truckdrone.routing.fstsp.bound import truck_work_bound
+    from truckdrone.routing.stop import MaxRuntime
 
     started = time.perf_counter()
     problem = read_problem(folder, vehicle, uavs)

@@ -37,16 +37,16 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from benchmarks.cli import benchmark_main
-from benchmarks.problems import data_dir, mfstsp_problem_names, problem_under
-from benchmarks.route_report import plot_all, summarise, write_report
-from benchmarks.sweep import run_sweep
-from energy.errors import InputError
-from energy.profile import SegmentKind
-from instances.mfstsp_solution import read_solution
-from routing.evaluate import TOL_S, evaluate
-from routing.solution import Solution, Sortie
-from routing.sorties import route_flight_profile
+from truckdrone.benchmarks.cli import benchmark_main
+from truckdrone.benchmarks.problems import data_dir, mfstsp_problem_names, problem_under
+from truckdrone.benchmarks.route_report import plot_all, summarise, write_report
+from truckdrone.benchmarks.sweep import run_sweep
+from truckdrone.energy.errors import InputError
+from truckdrone.energy.profile import SegmentKind
+from truckdrone.instances.mfstsp_solution import read_solution
+from truckdrone.routing.evaluate import TOL_S, evaluate
+from truckdrone.routing.solution import Solution, Sortie
+from truckdrone.routing.sorties import route_flight_profile
 
 REFERENCE = "mfstsp-nonlinear"
 MODELS = ("mfstsp-nonlinear", "mfstsp-linear", "fixed-time", "fixed-range", "unlimited", "r3", "ld", "rh")
@@ -122,8 +122,8 @@ def plan(params: dict) -> tuple[Solution | None, float, str]:
         archived = read_solution(path)
         return archived.solution, float(archived.objective_s), "archived"
     try:
-        from routing.fstsp import solve
-        from routing.stop import MaxIterations, MaxRuntime
+        from truckdrone.routing.fstsp import solve
+        from truckdrone.routing.stop import MaxIterations, MaxRuntime
     except ImportError as exc:
         raise InputError(f"planner fstsp is not available ({exc})") from None
     result = solve(problem, stop=MaxIterations(int(params["iterations"])) | MaxRuntime(float(params["time_limit_s"])),

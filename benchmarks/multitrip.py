@@ -38,10 +38,10 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from benchmarks.cli import benchmark_main
-from benchmarks.multitrip_cross import cross_evaluate, cross_frame, report_lines
-from benchmarks.pyvrp_relaxed import pyvrp_available, pyvrp_row
-from benchmarks.sweep import run_sweep
+from truckdrone.benchmarks.cli import benchmark_main
+from truckdrone.benchmarks.multitrip_cross import cross_evaluate, cross_frame, report_lines
+from truckdrone.benchmarks.pyvrp_relaxed import pyvrp_available, pyvrp_row
+from truckdrone.benchmarks.sweep import run_sweep
 
 MODELS = ("rh", "linear", "ld", "r3", "liu", "mfstsp-nonlinear", "tseng", "fixed-range")
 """Energy models every generated instance is solved under."""
@@ -56,9 +56,9 @@ MFSTSP = (("20170606T123216270309", 101), ("20170606T123954019627", 102))
 
 def load(params: dict):
     """The problem of a case."""
-    from instances.cheng import read_cheng
-    from instances.mfstsp_multitrip import read_mfstsp_multitrip
-    from routing.multitrip.generate import generate
+    from truckdrone.instances.cheng import read_cheng
+    from truckdrone.instances.mfstsp_multitrip import read_mfstsp_multitrip
+    from truckdrone.routing.multitrip.generate import generate
     kind = params["source"]
     if kind == "generated":
         extra = {"range_m": 8000.0} if params["energy"] == "fixed-range" else None
@@ -71,8 +71,8 @@ def load(params: dict):
 
 def relaxed_row(problem, servable, time_limit_s: float) -> dict:
     """OR-Tools routing alone with the range limit; its trips re-checked with the true energy model."""
-    from routing.multitrip.relaxed import relaxed_routes
-    from routing.multitrip.trips import evaluate_trips
+    from truckdrone.routing.multitrip.relaxed import relaxed_routes
+    from truckdrone.routing.multitrip.trips import evaluate_trips
     t0 = time.perf_counter()
     routes = relaxed_routes(problem, servable, time_limit_s=time_limit_s)
     classes = problem.drone_class_index
@@ -90,7 +90,7 @@ def relaxed_row(problem, servable, time_limit_s: float) -> dict:
 
 def task(params: dict) -> list[dict]:
     """Solve one case; one row."""
-    from routing.multitrip import servable_customers, solve
+    from truckdrone.routing.multitrip import servable_customers, solve
     problem = load(params)
     result = solve(problem, method=params["method"], time_limit_s=float(params["time_limit_s"]), seed=0)
     ev = result.evaluation
@@ -147,8 +147,8 @@ def cases(quick: bool) -> pd.DataFrame:
 
 def check_rate(quick: bool) -> pd.DataFrame:
     """Trip energy checks per second for each model (three-customer trips, batches of 100 000)."""
-    from routing.multitrip.generate import generate
-    from routing.multitrip.trips import evaluate_trips
+    from truckdrone.routing.multitrip.generate import generate
+    from truckdrone.routing.multitrip.trips import evaluate_trips
     out = []
     rng = np.random.default_rng(0)
     n = 20_000 if quick else 100_000

@@ -17,7 +17,7 @@ from collections.abc import Callable
 import numpy as np
 import pandas as pd
 
-from energy.errors import InputError
+from truckdrone.energy.errors import InputError
 
 GENERATED_FAMILY = ("rh", "linear", "ld", "r3", "liu", "mfstsp-nonlinear", "tseng", "fixed-range")
 """Evaluation models of generated instances (the models they are solved under)."""
@@ -55,7 +55,7 @@ def cross_evaluate(params: dict, solution, load: Callable[[dict], object]) -> li
         ``trips_infeasible`` (trips beyond the battery), ``energy_j`` [J] (NaN for
         limit models), ``skipped`` (why the model was not evaluated, else empty).
     """
-    from routing.multitrip.evaluate import evaluate
+    from truckdrone.routing.multitrip.evaluate import evaluate
     out = []
     for model in family(params["source"]):
         rec = {"eval_energy": model, "feasible": None, "n_trips": 0, "trips_infeasible": 0,

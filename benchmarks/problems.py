@@ -47,12 +47,12 @@ from pathlib import Path
 
 import numpy as np
 
-from energy.errors import InputError
-from energy.presets import MFSTSP_VEHICLES
-from energy.specs import LB_TO_KG, Battery, Drone
-from instances.mfstsp import (UavRow, energy_model_for, find_vehicle_file, is_problem_folder, read_problem,
+from truckdrone.energy.errors import InputError
+from truckdrone.energy.presets import MFSTSP_VEHICLES
+from truckdrone.energy.specs import LB_TO_KG, Battery, Drone
+from truckdrone.instances.mfstsp import (UavRow, energy_model_for, find_vehicle_file, is_problem_folder, read_problem,
                               read_vehicles, uav_drone)
-from routing.problem import DroneType, Problem, Rules, Uav
+from truckdrone.routing.problem import DroneType, Problem, Rules, Uav
 
 LIU_HALF_RHO_CDA = 0.0296
 """Liu et al. (2017) parasite constant ½ρΣC_DA [kg/m] (specs/mfstsp.md §4.1)."""

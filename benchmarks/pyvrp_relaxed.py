@@ -27,8 +27,8 @@ import time
 
 import numpy as np
 
-from routing.multitrip.problem import MultiTripProblem
-from routing.multitrip.relaxed import TIME_UNIT, range_limit_m
+from truckdrone.routing.multitrip.problem import MultiTripProblem
+from truckdrone.routing.multitrip.relaxed import TIME_UNIT, range_limit_m
 
 PRIZE = 10 ** 12
 """Prize of a customer: above the cost of any route, so a customer is dropped only if it cannot be served."""
@@ -125,7 +125,7 @@ def recheck(problem: MultiTripProblem, routes) -> dict:
         ``served`` (customers on some trip) and ``makespan_s`` (end of the
         last trip, NaN without trips).
     """
-    from routing.multitrip.trips import evaluate_trips
+    from truckdrone.routing.multitrip.trips import evaluate_trips
     classes = problem.drone_class_index
     limits = [range_limit_m(problem, cls) for cls in problem.fleet]
     bad = over = 0

@@ -27,11 +27,11 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from benchmarks.cli import benchmark_main
-from benchmarks.sweep import run_sweep
-from energy import get_model, preset
-from energy.errors import InputError
-from energy.sustainability import (DIESEL_VAN, DIESEL_VAN_PHASE, E_TRICYCLE, E_TRUCK, E_VAN, FIGLIOZZI_FACTORS,
+from truckdrone.benchmarks.cli import benchmark_main
+from truckdrone.benchmarks.sweep import run_sweep
+from truckdrone.energy import get_model, preset
+from truckdrone.energy.errors import InputError
+from truckdrone.energy.sustainability import (DIESEL_VAN, DIESEL_VAN_PHASE, E_TRICYCLE, E_TRUCK, E_VAN, FIGLIOZZI_FACTORS,
                                    FIGLIOZZI_FACTORS_AS_PRINTED, MD4_3000, TABLE4_SCENARIOS, TABLE9_RANGE_KM,
                                    TABLE9_UTILIZATION, TRICYCLE_PHASE, CPFHAssumptions, breakeven_table,
                                    cost_per_flying_hour, kg_co2e_per_km, one_to_one, per_delivery,

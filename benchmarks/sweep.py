@@ -48,7 +48,7 @@ from typing import Callable, Iterable
 
 import pandas as pd
 
-from energy.errors import InputError
+from truckdrone.energy.errors import InputError
 
 CASE_ID = "case_id"
 """Name of the case identifier column."""

@@ -5,12 +5,12 @@ profiles, a registry of models by name (:func:`get_model`) and named drone
 presets (:func:`preset`).  All quantities are SI: kg, m, s, J, W.
 """
 
-from energy.errors import InputError, SpecError, UnknownNameError
-from energy.models.base import EnergyModel, LimitModel
-from energy.presets import Preset, matternet_m2, preset, preset_names
-from energy.profile import FlightProfile, Segment, SegmentKind, climb, cruise, descent, hover, route_profile, service
-from energy.registry import get_model, model_info, model_names
-from energy.specs import LB_TO_KG, WH_TO_J, Battery, Drone, Environment
+from truckdrone.energy.errors import InputError, SpecError, UnknownNameError
+from truckdrone.energy.models.base import EnergyModel, LimitModel
+from truckdrone.energy.presets import Preset, matternet_m2, preset, preset_names
+from truckdrone.energy.profile import FlightProfile, Segment, SegmentKind, climb, cruise, descent, hover, route_profile, service
+from truckdrone.energy.registry import get_model, model_info, model_names
+from truckdrone.energy.specs import LB_TO_KG, WH_TO_J, Battery, Drone, Environment
 
 __all__ = [
     "Battery", "Drone", "EnergyModel", "Environment", "FlightProfile", "InputError", "LB_TO_KG",

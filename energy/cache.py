@@ -21,7 +21,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from energy.models.base import EnergyModel
+from truckdrone.energy.models.base import EnergyModel
 
 
 class CachedModel(EnergyModel):

@@ -9,8 +9,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from energy.errors import UnknownNameError
-from energy.specs import LB_TO_KG, Battery, Drone, Environment
+from truckdrone.energy.errors import UnknownNameError
+from truckdrone.energy.specs import LB_TO_KG, Battery, Drone, Environment
 
 
 @dataclass(frozen=True)

@@ -21,7 +21,7 @@ from typing import Sequence
 
 import numpy as np
 
-from energy.errors import SpecError
+from truckdrone.energy.errors import SpecError
 
 
 class SegmentKind(IntEnum):

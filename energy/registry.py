@@ -8,8 +8,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from energy.errors import UnknownNameError
-from energy.models.base import EnergyModel
+from truckdrone.energy.errors import UnknownNameError
+from truckdrone.energy.models.base import EnergyModel
 
 _MODELS: dict[str, type[EnergyModel]] = {}
 
@@ -23,7 +23,7 @@ def register(cls: type[EnergyModel]) -> type[EnergyModel]:
 
 
 def _load_builtin() -> None:
-    from energy.models import builtin  # noqa: F401  (registers every built-in model)
+    from truckdrone.energy.models import builtin  # noqa: F401  (registers every built-in model)
 
 
 @dataclass(frozen=True)

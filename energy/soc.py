@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from energy.specs import Battery
+from truckdrone.energy.specs import Battery
 
 
 @dataclass(frozen=True)

@@ -12,8 +12,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from energy.errors import SpecError
-from energy.soc import soc_battery
+from truckdrone.energy.errors import SpecError
+from truckdrone.energy.soc import soc_battery
 
 DEFAULT_SOC_GRID = np.linspace(0.0, 1.0, 51)
 """Starting SoC grid of 2 % steps."""

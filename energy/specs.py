@@ -12,7 +12,7 @@ from dataclasses import dataclass, fields, replace
 
 import numpy as np
 
-from energy.errors import SpecError
+from truckdrone.energy.errors import SpecError
 
 LB_TO_KG = 0.453592
 """Pounds to kilograms, the factor of Murray & Raj (2020)."""

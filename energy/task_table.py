@@ -15,8 +15,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from energy.errors import SpecError
-from energy.soc import soc_battery
+from truckdrone.energy.errors import SpecError
+from truckdrone.energy.soc import soc_battery
 
 PAPER_SPEEDS_M_S = np.arange(1.0, 11.0 + 1e-9, 1.0)
 """Cruise speeds of Baek et al.'s table: 1–11 m/s, step 1 m/s (§4.2.3)."""

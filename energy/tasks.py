@@ -23,9 +23,9 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from energy.errors import SpecError
-from energy.soc import soc_battery
-from energy.task_table import DEFAULT_SOC_GRID, PAPER_SPEEDS_M_S, SocTable, task_profile
+from truckdrone.energy.errors import SpecError
+from truckdrone.energy.soc import soc_battery
+from truckdrone.energy.task_table import DEFAULT_SOC_GRID, PAPER_SPEEDS_M_S, SocTable, task_profile
 
 EXHAUSTIVE_MAX_TASKS = 8
 """Largest task set whose orders are all enumerated (8! = 40 320)."""

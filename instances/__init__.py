@@ -15,23 +15,23 @@ import inspect
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from energy.errors import InputError
-from instances.errors import FormatError
-from routing.problem import Problem
-from routing.solution import Solution
+from truckdrone.energy.errors import InputError
+from truckdrone.instances.errors import FormatError
+from truckdrone.routing.problem import Problem
+from truckdrone.routing.solution import Solution
 
 PROBLEM_FORMATS = ("mfstsp", "murray-chu", "json")
 EXAMPLES = Path(__file__).resolve().parent / "examples"
 
 
 def _readers():
-    from instances import json_format, mfstsp, murray_chu
+    from truckdrone.instances import json_format, mfstsp, murray_chu
     return {"mfstsp": mfstsp.read_problem, "murray-chu": murray_chu.read_problem, "json": json_format.read_problem}
 
 
 def detect_format(path) -> str:
     """``"mfstsp"``, ``"murray-chu"`` or ``"json"`` for a problem folder or file; :class:`FormatError` otherwise."""
-    from instances import mfstsp, murray_chu
+    from truckdrone.instances import mfstsp, murray_chu
     path = Path(path)
     if not path.exists():
         raise FormatError(path, "no such file or folder")
@@ -134,10 +134,10 @@ def read_solution(path, problem: Problem | None = None) -> SolutionRecord:
     """Read a solution file (ours or Murray & Raj's); with ``problem``, check the nodes and drones it names."""
     fmt = detect_solution_format(path)
     if fmt == "json":
-        from instances.json_solution import read_solution as read_json
+        from truckdrone.instances.json_solution import read_solution as read_json
         s = read_json(path, problem)
         return SolutionRecord(Path(path), "json", s.problem_name, s.solution, s.objective_s, s.feasible)
-    from instances.mfstsp_solution import check_against_problem, read_solution as read_mfstsp
+    from truckdrone.instances.mfstsp_solution import check_against_problem, read_solution as read_mfstsp
     s = read_mfstsp(path)
     if problem is not None:
         check_against_problem(s, problem)

@@ -30,9 +30,9 @@ from pathlib import Path
 
 import numpy as np
 
-from energy import Battery, Drone, Environment, get_model
-from instances.errors import FormatError, parse_number
-from routing.multitrip.problem import DroneClass, MultiTripProblem
+from truckdrone.energy import Battery, Drone, Environment, get_model
+from truckdrone.instances.errors import FormatError, parse_number
+from truckdrone.routing.multitrip.problem import DroneClass, MultiTripProblem
 
 COLUMNS = ["node", "x", "y", "demand", "ready", "due"]
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from energy.errors import InputError
+from truckdrone.energy.errors import InputError
 
 
 class FormatError(InputError):

@@ -17,12 +17,12 @@ from typing import Literal
 
 import numpy as np
 
-from energy import preset
-from energy.errors import InputError
-from instances.model_spec import make_model
-from instances.mfstsp import with_end_depot
-from instances.travel import distance_m, drone_legs, truck_times_s
-from routing.problem import DroneType, Problem, Rules, Uav
+from truckdrone.energy import preset
+from truckdrone.energy.errors import InputError
+from truckdrone.instances.model_spec import make_model
+from truckdrone.instances.mfstsp import with_end_depot
+from truckdrone.instances.travel import distance_m, drone_legs, truck_times_s
+from truckdrone.routing.problem import DroneType, Problem, Rules, Uav
 
 
 def generate(n_customers: int, seed: int = 0, layout: Literal["uniform", "clustered"] = "uniform",

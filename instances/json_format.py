@@ -16,16 +16,16 @@ from pathlib import Path
 
 import numpy as np
 
-from energy import Battery, Drone, Environment, preset
-from energy.errors import InputError, SpecError, UnknownNameError
-from energy.registry import model_class
-from instances.errors import FormatError
-from instances.json_write import PROBLEM_FORMAT, TRAVEL_KEYS, VERSION, asdict, problem_to_dict, write_problem
-from instances.jsoncheck import Checker, load_json
-from instances.mfstsp import with_end_depot
-from instances.model_spec import make_model, model_parameters, model_spec
-from instances.travel import METRICS, distance_m, drone_legs, truck_times_s
-from routing.problem import DroneType, Problem, Rules, Uav
+from truckdrone.energy import Battery, Drone, Environment, preset
+from truckdrone.energy.errors import InputError, SpecError, UnknownNameError
+from truckdrone.energy.registry import model_class
+from truckdrone.instances.errors import FormatError
+from truckdrone.instances.json_write import PROBLEM_FORMAT, TRAVEL_KEYS, VERSION, asdict, problem_to_dict, write_problem
+from truckdrone.instances.jsoncheck import Checker, load_json
+from truckdrone.instances.mfstsp import with_end_depot
+from truckdrone.instances.model_spec import make_model, model_parameters, model_spec
+from truckdrone.instances.travel import METRICS, distance_m, drone_legs, truck_times_s
+from truckdrone.routing.problem import DroneType, Problem, Rules, Uav
 
 __all__ = ["PROBLEM_FORMAT", "VERSION", "make_model", "model_spec", "override_fleet", "problem_from_dict",
            "problem_to_dict", "read_problem", "write_problem",
@@ -81,7 +81,7 @@ def override_fleet(problem: Problem, energy: str | None = None, n_drones: int | 
 
 def write_solution_json(path, problem: Problem | None, solution, evaluation=None) -> Path:
     """Write ``solution`` as a ``truckdrone-solution`` file (see :mod:`instances.json_solution`)."""
-    from instances.json_solution import write_solution
+    from truckdrone.instances.json_solution import write_solution
     return write_solution(path, solution, problem, evaluation)
 
 

@@ -14,10 +14,10 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
-from instances.errors import SolutionError
-from instances.jsoncheck import Checker, load_json, to_json_value, write_json
-from routing.problem import Problem
-from routing.solution import Evaluation, Solution, Sortie
+from truckdrone.instances.errors import SolutionError
+from truckdrone.instances.jsoncheck import Checker, load_json, to_json_value, write_json
+from truckdrone.routing.problem import Problem
+from truckdrone.routing.solution import Evaluation, Solution, Sortie
 
 SOLUTION_FORMAT = "truckdrone-solution"
 VERSION = 1

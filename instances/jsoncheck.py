@@ -9,8 +9,8 @@ from pathlib import Path
 
 import numpy as np
 
-from instances.atomic import write_text_atomic
-from instances.errors import FormatError
+from truckdrone.instances.atomic import write_text_atomic
+from truckdrone.instances.errors import FormatError
 
 
 def load_json(path) -> object:

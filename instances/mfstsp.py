@@ -13,12 +13,12 @@ from pathlib import Path
 
 import numpy as np
 
-from energy import Battery, Drone, Environment, get_model
-from energy.errors import InputError
-from energy.specs import LB_TO_KG
-from instances.csvrows import rows
-from instances.errors import FormatError, parse_number, require_file
-from routing.problem import DroneType, Problem, Rules, Uav
+from truckdrone.energy import Battery, Drone, Environment, get_model
+from truckdrone.energy.errors import InputError
+from truckdrone.energy.specs import LB_TO_KG
+from truckdrone.instances.csvrows import rows
+from truckdrone.instances.errors import FormatError, parse_number, require_file
+from truckdrone.routing.problem import DroneType, Problem, Rules, Uav
 
 EARTH_RADIUS_M = 6_378_100.0
 """Earth radius of Murray & Raj's code [m] (mfstsp.md §2.2)."""

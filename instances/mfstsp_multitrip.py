@@ -17,12 +17,12 @@ from pathlib import Path
 
 import numpy as np
 
-from energy import Battery
-from energy.specs import LB_TO_KG
-from instances.errors import FormatError
-from instances.mfstsp import (energy_model_for, find_vehicle_file, read_locations, read_vehicles, uav_drone,
+from truckdrone.energy import Battery
+from truckdrone.energy.specs import LB_TO_KG
+from truckdrone.instances.errors import FormatError
+from truckdrone.instances.mfstsp import (energy_model_for, find_vehicle_file, read_locations, read_vehicles, uav_drone,
                               uav_legs)
-from routing.multitrip.problem import DroneClass, MultiTripProblem
+from truckdrone.routing.multitrip.problem import DroneClass, MultiTripProblem
 
 
 def read_mfstsp_multitrip(folder, vehicles=101, n_drones: int | None = None, energy: str = "mfstsp-nonlinear",

@@ -14,12 +14,12 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
-from energy.errors import InputError
-from instances.atomic import write_text_atomic
-from instances.errors import FormatError, SolutionError, parse_number, require_file
-from instances.mfstsp import ETYPES, fmt_hms
-from routing.problem import Problem
-from routing.solution import Evaluation, Solution, Sortie
+from truckdrone.energy.errors import InputError
+from truckdrone.instances.atomic import write_text_atomic
+from truckdrone.instances.errors import FormatError, SolutionError, parse_number, require_file
+from truckdrone.instances.mfstsp import ETYPES, fmt_hms
+from truckdrone.routing.problem import Problem
+from truckdrone.routing.solution import Evaluation, Solution, Sortie
 
 HEADER_FIELDS = ["problemName", "vehicleFileID", "cutoffTime", "problemTypeString", "numUAVs", "numTrucks",
                  "requireTruckAtDepot", "requireDriver", "Etype", "ITER"]

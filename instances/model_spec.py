@@ -9,9 +9,9 @@ from __future__ import annotations
 
 import inspect
 
-from energy import Drone, Environment, get_model
-from energy.errors import InputError
-from energy.models.base import EnergyModel
+from truckdrone.energy import Drone, Environment, get_model
+from truckdrone.energy.errors import InputError
+from truckdrone.energy.models.base import EnergyModel
 
 def model_parameters(cls) -> list[str]:
     """Constructor parameters of a model class other than ``drone`` and ``environment``."""

@@ -28,10 +28,10 @@ from pathlib import Path
 
 import numpy as np
 
-from energy import Battery, get_model, preset
-from energy.errors import InputError
-from instances.errors import FormatError
-from routing.multitrip.problem import DroneClass, MultiTripProblem, legs_from_points
+from truckdrone.energy import Battery, get_model, preset
+from truckdrone.energy.errors import InputError
+from truckdrone.instances.errors import FormatError
+from truckdrone.routing.multitrip.problem import DroneClass, MultiTripProblem, legs_from_points
 
 FORMAT = "truckdrone-multitrip"
 

@@ -26,12 +26,12 @@ from pathlib import Path
 
 import numpy as np
 
-from energy import Drone, Environment
-from energy.errors import InputError
-from instances.csvrows import rows
-from instances.errors import FormatError, parse_number, require_file
-from instances.model_spec import make_model
-from routing.problem import DroneType, Problem, Rules, Uav
+from truckdrone.energy import Drone, Environment
+from truckdrone.energy.errors import InputError
+from truckdrone.instances.csvrows import rows
+from truckdrone.instances.errors import FormatError, parse_number, require_file
+from truckdrone.instances.model_spec import make_model
+from truckdrone.routing.problem import DroneType, Problem, Rules, Uav
 
 MILE_M = 1609.344
 """One international mile [m]."""

@@ -14,9 +14,9 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from energy.tasks import DeliveryTask
-from instances.csvrows import rows
-from instances.errors import FormatError, parse_number
+from truckdrone.energy.tasks import DeliveryTask
+from truckdrone.instances.csvrows import rows
+from truckdrone.instances.errors import FormatError, parse_number
 
 COLUMNS = ("task", "payload_g", "distance_m")
 

@@ -9,8 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from energy.specs import Drone
-from instances.mfstsp import haversine_m
+from truckdrone.energy.specs import Drone
+from truckdrone.instances.mfstsp import haversine_m
 
 METRICS = ("euclidean", "manhattan")
 

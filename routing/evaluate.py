@@ -17,9 +17,9 @@ from __future__ import annotations
 import math
 import numpy as np
 
-from routing.problem import Problem
-from routing.solution import Evaluation, Operation, Schedule, Solution, Sortie, SortieTiming
-from routing import sorties as sortie_energy
+from truckdrone.routing.problem import Problem
+from truckdrone.routing.solution import Evaluation, Operation, Schedule, Solution, Sortie, SortieTiming
+from truckdrone.routing import sorties as sortie_energy
 
 TOL_S = 1e-5
 """Tolerance for time comparisons [s] (the archive prints 6 decimals)."""
@@ -289,7 +289,7 @@ def evaluate(problem: Problem, solution: Solution, beam_width: int = 64) -> Eval
     -------
     Evaluation
     """
-    from routing.operation_order import best_orders
+    from truckdrone.routing.operation_order import best_orders
 
     fatal, other = check_structure(problem, solution)
     if fatal:

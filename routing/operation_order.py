@@ -14,8 +14,8 @@ from __future__ import annotations
 
 from itertools import permutations
 
-from routing.problem import Problem
-from routing.solution import Solution
+from truckdrone.routing.problem import Problem
+from truckdrone.routing.solution import Solution
 
 MAX_FULL_PERMUTATION = 6
 """Stops with at most this many operations try every valid order."""

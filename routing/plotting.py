@@ -6,8 +6,8 @@ from pathlib import Path
 
 import numpy as np
 
-from routing.problem import Problem
-from routing.solution import Solution
+from truckdrone.routing.problem import Problem
+from truckdrone.routing.solution import Solution
 
 
 def plot_solution(problem: Problem, solution: Solution, out, title: str | None = None) -> Path:
@@ -27,7 +27,7 @@ def plot_solution(problem: Problem, solution: Solution, out, title: str | None =
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from energy.errors import InputError
+    from truckdrone.energy.errors import InputError
 
     if problem.coordinates is None:
         raise InputError(f"problem {problem.name} has no coordinates to draw")

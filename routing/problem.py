@@ -15,9 +15,9 @@ from typing import Literal
 
 import numpy as np
 
-from energy.battery import BatteryModel
-from energy.errors import InputError, SpecError
-from energy.models.base import EnergyModel
+from truckdrone.energy.battery import BatteryModel
+from truckdrone.energy.errors import InputError, SpecError
+from truckdrone.energy.models.base import EnergyModel
 
 EnduranceWindow = Literal["takeoff_to_touchdown", "flight_plus_recovery", "launch_to_recovery_end"]
 

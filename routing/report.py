@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from routing.problem import Problem
-from routing.solution import Evaluation, Solution
+from truckdrone.routing.problem import Problem
+from truckdrone.routing.solution import Evaluation, Solution
 
 
 def summary(problem: Problem, solution: Solution, evaluation: Evaluation) -> dict:
@@ -54,8 +54,8 @@ def sustainability_table(problem: Problem, solution: Solution, evaluation: Evalu
     """
     import math
 
-    from energy.sustainability.plan import plan_report
-    from energy.sustainability.vehicles import DIESEL_VAN
+    from truckdrone.energy.sustainability.plan import plan_report
+    from truckdrone.energy.sustainability.vehicles import DIESEL_VAN
 
     if problem.truck_distance_m is None or evaluation.schedule is None:
         return None

@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Literal
 
-from routing.solution import Evaluation, Solution
+from truckdrone.routing.solution import Evaluation, Solution
 
 Status = Literal["optimal", "feasible", "infeasible", "unknown"]
 

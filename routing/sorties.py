@@ -15,8 +15,8 @@ from typing import Sequence
 
 import numpy as np
 
-from energy.profile import FlightProfile, SegmentKind as K
-from routing.problem import DroneType, Problem
+from truckdrone.energy.profile import FlightProfile, SegmentKind as K
+from truckdrone.routing.problem import DroneType, Problem
 
 _LEG_KINDS = np.array([K.CLIMB, K.CRUISE, K.DESCENT], dtype=np.int8)
 

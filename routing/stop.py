@@ -16,7 +16,7 @@ from __future__ import annotations
 import math
 import time
 
-from energy.errors import InputError
+from truckdrone.energy.errors import InputError
 
 
 class StoppingCriterion:

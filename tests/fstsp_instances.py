@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from energy import Battery
-from instances.mfstsp import UavRow, energy_model_for, uav_drone
-from energy.specs import LB_TO_KG
-from routing.problem import DroneType, Problem, Rules, Uav
+from truckdrone.energy import Battery
+from truckdrone.instances.mfstsp import UavRow, energy_model_for, uav_drone
+from truckdrone.energy.specs import LB_TO_KG
+from truckdrone.routing.problem import DroneType, Problem, Rules, Uav
 
 UAV_101 = UavRow(vehicle_id=2, takeoff_speed_m_s=15.6464, cruise_speed_m_s=31.2928, landing_speed_m_s=7.8232,
                  yaw_rate_deg_s=360.0, cruise_alt_m=50.0, capacity_lb=5.0, launch_time_s=60.0,

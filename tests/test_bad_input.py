@@ -7,11 +7,11 @@ import re
 
 import pytest
 
-from energy.errors import InputError
-from instances import detect_format, read_problem, read_solution
-from instances.errors import FormatError, SolutionError
-from instances.mfstsp import read_locations, read_truck_times, read_vehicles
-from routing.evaluate import evaluate
+from truckdrone.energy.errors import InputError
+from truckdrone.instances import detect_format, read_problem, read_solution
+from truckdrone.instances.errors import FormatError, SolutionError
+from truckdrone.instances.mfstsp import read_locations, read_truck_times, read_vehicles
+from truckdrone.routing.evaluate import evaluate
 from tests.conftest import DATA
 
 BAD = DATA / "bad"
@@ -176,7 +176,7 @@ def test_unknown_formats_and_options(tmp_path):
 
 
 def test_murray_chu_errors(tmp_path):
-    from instances.murray_chu import read_problem as read_mc
+    from truckdrone.instances.murray_chu import read_problem as read_mc
     src = DATA / "murray_chu_tiny"
     for name in ("nodes.csv", "tau.csv", "tauprime.csv", "Cprime.csv"):
         (tmp_path / name).write_bytes((src / name).read_bytes())

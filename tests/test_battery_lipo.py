@@ -5,15 +5,15 @@ import math
 import numpy as np
 import pytest
 
-from energy import get_model, preset
-from energy.battery import BatteryModel
-from energy.errors import SpecError
-from energy.lipo import (CRM2006_PL383562, LipoBattery, LipoPack, PackState, baek2018_pack, discharge,
+from truckdrone.energy import get_model, preset
+from truckdrone.energy.battery import BatteryModel
+from truckdrone.energy.errors import SpecError
+from truckdrone.energy.lipo import (CRM2006_PL383562, LipoBattery, LipoPack, PackState, baek2018_pack, discharge,
                          time_to_cutoff_s)
-from energy.profile import route_profile
-from energy.soc_cache import SocCache
-from energy.specs import Battery
-from energy.task_table import task_profile
+from truckdrone.energy.profile import route_profile
+from truckdrone.energy.soc_cache import SocCache
+from truckdrone.energy.specs import Battery
+from truckdrone.energy.task_table import task_profile
 
 
 @pytest.fixture(scope="module")

@@ -2,9 +2,9 @@
 
 import numpy as np
 
-from benchmarks.energy_checks import sortie_batch
-from energy import get_model, preset
-from energy.profile import SegmentKind, route_profile
+from truckdrone.benchmarks.energy_checks import sortie_batch
+from truckdrone.energy import get_model, preset
+from truckdrone.energy.profile import SegmentKind, route_profile
 
 
 def test_sortie_batch_rows_equal_route_profiles():

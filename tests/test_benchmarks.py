@@ -9,14 +9,14 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from benchmarks import energy_atlas, model_routes, sustainability
-from benchmarks.problems import LIU_DISC, physical_drone, vehicle_row
-from benchmarks.route_report import edit_distance, route_difference
-from benchmarks.sweep import SweepError, load_results, run_sweep
-from energy import get_model
-from energy.errors import InputError
-from energy.specs import Environment
-from routing.cli.main import main as cli_main
+from truckdrone.benchmarks import energy_atlas, model_routes, sustainability
+from truckdrone.benchmarks.problems import LIU_DISC, physical_drone, vehicle_row
+from truckdrone.benchmarks.route_report import edit_distance, route_difference
+from truckdrone.benchmarks.sweep import SweepError, load_results, run_sweep
+from truckdrone.energy import get_model
+from truckdrone.energy.errors import InputError
+from truckdrone.energy.specs import Environment
+from truckdrone.cli.main import main as cli_main
 from tests.conftest import shared_path
 
 CALLS: list[str] = []
@@ -143,7 +143,7 @@ def test_model_routes_on_archived_plans(tmp_path):
 
 
 def test_model_routes_quick_with_the_solver(tmp_path):
-    pytest.importorskip("routing.fstsp")
+    pytest.importorskip("truckdrone.routing.fstsp")
     problems = [("generated", "gen-7-0"), ("generated", "gen-7-1")]
     models = ("mfstsp-nonlinear", "unlimited")
     summary = model_routes.run(tmp_path, problems=problems, n_uavs=(1,), plan_models=models, eval_models=models,
@@ -169,11 +169,11 @@ def test_sustainability_reproduces_rho1(tmp_path):
 
 
 def test_cli_benchmark_errors(capsys, monkeypatch):
-    from routing.cli import benchmark_cmd
+    from truckdrone.cli import benchmark_cmd
 
     assert cli_main(["benchmark", "no-such-benchmark"]) == 2
     assert "unknown benchmark" in capsys.readouterr().err
-    monkeypatch.setitem(benchmark_cmd.BENCHMARKS, "ghost", "benchmarks.ghost_not_written")
+    monkeypatch.setitem(benchmark_cmd.BENCHMARKS, "ghost", "truckdrone.benchmarks.ghost_not_written")
     assert cli_main(["benchmark", "ghost"]) == 2
     assert "benchmark ghost is not available" in capsys.readouterr().err
     assert cli_main(["benchmark", "energy-atlas", "--scheduler", "tcp://x:1"]) == 2

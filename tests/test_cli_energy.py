@@ -2,7 +2,7 @@
 
 import json
 
-from routing.cli.main import main
+from truckdrone.cli.main import main
 
 
 def run(capsys, *argv):

@@ -4,8 +4,8 @@ import json
 
 import pytest
 
-from instances.tasks_csv import EXAMPLES
-from routing.cli.main import main
+from truckdrone.instances.tasks_csv import EXAMPLES
+from truckdrone.cli.main import main
 
 SET_A = str(EXAMPLES / "baek_set_a.csv")
 TABLE3 = str(EXAMPLES / "baek_table3.csv")

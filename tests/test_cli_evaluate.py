@@ -2,7 +2,7 @@
 
 import json
 
-from routing.cli.main import main
+from truckdrone.cli.main import main
 from tests.conftest import DATA, shared_path
 
 

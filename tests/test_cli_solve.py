@@ -4,8 +4,8 @@ import json
 
 import pytest
 
-from instances import examples_path
-from routing.cli.main import main
+from truckdrone.instances import examples_path
+from truckdrone.cli.main import main
 from tests.conftest import shared_path
 
 KEYS = {"objective_s", "feasible", "status", "bound_s", "runtime_s", "truck_route", "sorties",

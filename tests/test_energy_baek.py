@@ -10,10 +10,10 @@ import math
 import numpy as np
 import pytest
 
-from energy import get_model, preset
-from energy.errors import SpecError
-from energy.models.baek import MAX_ROTOR_SPEED_RAD_S, BaekArDrone, motor_power_w
-from energy.task_table import task_profile
+from truckdrone.energy import get_model, preset
+from truckdrone.energy.errors import SpecError
+from truckdrone.energy.models.baek import MAX_ROTOR_SPEED_RAD_S, BaekArDrone, motor_power_w
+from truckdrone.energy.task_table import task_profile
 
 
 @pytest.fixture(scope="module")

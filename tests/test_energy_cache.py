@@ -1,11 +1,11 @@
-"""energy.cache.CachedModel gives the direct model's answers."""
+"""truckdrone.energy.cache.CachedModel gives the direct model's answers."""
 
 import numpy as np
 import pytest
 
-from energy import get_model, preset
-from energy.cache import CachedModel
-from energy.profile import FlightProfile, route_profile
+from truckdrone.energy import get_model, preset
+from truckdrone.energy.cache import CachedModel
+from truckdrone.energy.profile import FlightProfile, route_profile
 
 # Every model computes elementwise, so cached and direct powers agree up to the last bits of
 # numpy's vectorised transcendental functions: 1e-12 relative.

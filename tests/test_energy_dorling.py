@@ -5,9 +5,9 @@ import math
 import numpy as np
 import pytest
 
-from energy import Environment, FlightProfile, SegmentKind, get_model, preset, route_profile
-from energy.errors import SpecError, UnknownNameError
-from energy.models.dorling import LINEAR_FITS, default_fit_range_kg, fit_linear
+from truckdrone.energy import Environment, FlightProfile, SegmentKind, get_model, preset, route_profile
+from truckdrone.energy.errors import SpecError, UnknownNameError
+from truckdrone.energy.models.dorling import LINEAR_FITS, default_fit_range_kg, fit_linear
 
 
 def hexa(model="rh", **params):

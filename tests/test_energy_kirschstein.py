@@ -5,10 +5,10 @@ import math
 import numpy as np
 import pytest
 
-from energy import get_model, preset
-from energy.errors import SpecError
-from energy.models.rotor import blade_coefficients, profile_factors
-from energy.specs import Environment
+from truckdrone.energy import get_model, preset
+from truckdrone.energy.errors import SpecError
+from truckdrone.energy.models.rotor import blade_coefficients, profile_factors
+from truckdrone.energy.specs import Environment
 
 SPEEDS = np.arange(1.0, 25.0 + 1e-9, 0.05)
 ROTOR_17_INCH_M2 = math.pi * (17 * 0.0254 / 2) ** 2

@@ -6,9 +6,9 @@ import json
 import numpy as np
 import pytest
 
-from energy import Environment, get_model, preset
-from energy.errors import SpecError
-from routing.cli.main import main
+from truckdrone.energy import Environment, get_model, preset
+from truckdrone.energy.errors import SpecError
+from truckdrone.cli.main import main
 
 KMH = 1000.0 / 3600.0          # km/h -> m/s
 HEADWIND_30_KMH = 30.0 * KMH   # D'Andrea's headwind, quoted as 8.33 m/s

@@ -5,11 +5,11 @@ import math
 import numpy as np
 import pytest
 
-from energy import get_model, preset
-from energy.errors import SpecError
-from energy.models.murray_raj import liu_power_w
-from energy.models.rotor import profile_factors
-from energy.specs import Drone, Environment
+from truckdrone.energy import get_model, preset
+from truckdrone.energy.errors import SpecError
+from truckdrone.energy.models.murray_raj import liu_power_w
+from truckdrone.energy.models.rotor import profile_factors
+from truckdrone.energy.specs import Drone, Environment
 
 # Liu et al. (2017) fit for the 3DR IRIS+, the constants of mfstsp.md §4.1 (Murray & Raj's code):
 # k1 = 0.8554, k2 = sqrt(2 n rho s) = 0.3051, c2 = 0.3177, c4 = 1/2 rho CDA = 0.0296, c5 = 0.0279, alpha = 10 deg.

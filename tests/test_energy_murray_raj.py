@@ -7,8 +7,8 @@ prints values to 6 decimals, and the archive reproduces them to print rounding.
 import numpy as np
 import pytest
 
-from energy import LB_TO_KG, get_model, matternet_m2
-from energy.profile import FlightProfile, Segment, SegmentKind as K
+from truckdrone.energy import LB_TO_KG, get_model, matternet_m2
+from truckdrone.energy.profile import FlightProfile, Segment, SegmentKind as K
 
 
 def test_empty_hover_power():
@@ -95,6 +95,6 @@ def test_vectorised_over_batch():
 
 
 def test_linear_refuses_other_speeds():
-    from energy.errors import SpecError
+    from truckdrone.energy.errors import SpecError
     with pytest.raises(SpecError, match="cruise_speed_m_s"):
         get_model("mfstsp-linear", matternet_m2(101).drone.with_(cruise_speed_m_s=20.0))

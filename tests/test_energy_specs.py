@@ -4,8 +4,8 @@ import math
 
 import pytest
 
-from energy import Battery, Drone, Environment, get_model, preset
-from energy.errors import SpecError, UnknownNameError
+from truckdrone.energy import Battery, Drone, Environment, get_model, preset
+from truckdrone.energy.errors import SpecError, UnknownNameError
 
 
 @pytest.mark.parametrize("field, value", [

@@ -5,9 +5,9 @@ import math
 import numpy as np
 import pytest
 
-from energy import get_model, preset
-from energy.models.rotor import disc_flow, induced_velocity
-from energy.registry import model_names
+from truckdrone.energy import get_model, preset
+from truckdrone.energy.models.rotor import disc_flow, induced_velocity
+from truckdrone.energy.registry import model_names
 
 SPEEDS = np.arange(1.0, 25.0 + 1e-9, 0.05)
 ROTOR_17_INCH_M2 = math.pi * (17 * 0.0254 / 2) ** 2

@@ -16,12 +16,12 @@ import itertools
 import numpy as np
 import pytest
 
-from energy import get_model, preset
-from energy.errors import SpecError
-from energy.lipo import LipoBattery, baek2018_pack
-from energy.task_table import SocTable, task_profile
-from energy.tasks import DeliveryTask, TaskPlanner, fly_profiles, heaviest_longest_first
-from instances.tasks_csv import EXAMPLES, read_tasks_csv
+from truckdrone.energy import get_model, preset
+from truckdrone.energy.errors import SpecError
+from truckdrone.energy.lipo import LipoBattery, baek2018_pack
+from truckdrone.energy.task_table import SocTable, task_profile
+from truckdrone.energy.tasks import DeliveryTask, TaskPlanner, fly_profiles, heaviest_longest_first
+from truckdrone.instances.tasks_csv import EXAMPLES, read_tasks_csv
 
 SOC_GRID = np.linspace(0.0, 1.0, 201)
 

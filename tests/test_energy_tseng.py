@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
-from energy import get_model, preset
-from energy.errors import SpecError, UnknownNameError
-from energy.models.tseng import TSENG_FITS
+from truckdrone.energy import get_model, preset
+from truckdrone.energy.errors import SpecError, UnknownNameError
+from truckdrone.energy.models.tseng import TSENG_FITS
 
 
 def model_for(name, **params):

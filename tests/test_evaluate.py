@@ -6,12 +6,12 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from energy import Battery, Drone, get_model
-from instances.mfstsp import read_problem
-from instances.mfstsp_solution import read_solution
-from routing.evaluate import evaluate
-from routing.problem import DroneType, Problem, Rules, Uav
-from routing.solution import Solution, Sortie
+from truckdrone.energy import Battery, Drone, get_model
+from truckdrone.instances.mfstsp import read_problem
+from truckdrone.instances.mfstsp_solution import read_solution
+from truckdrone.routing.evaluate import evaluate
+from truckdrone.routing.problem import DroneType, Problem, Rules, Uav
+from truckdrone.routing.solution import Solution, Sortie
 from tests.conftest import shared_path
 
 

@@ -2,12 +2,12 @@
 
 import pytest
 
-from instances.mfstsp import read_problem
-from instances.mfstsp_solution import read_solution
-from routing.evaluate import evaluate
-from routing.fstsp.bound import held_times, truck_work_bound
-from routing.fstsp.exact import solve_exact
-from routing.problem import Rules
+from truckdrone.instances.mfstsp import read_problem
+from truckdrone.instances.mfstsp_solution import read_solution
+from truckdrone.routing.evaluate import evaluate
+from truckdrone.routing.fstsp.bound import held_times, truck_work_bound
+from truckdrone.routing.fstsp.exact import solve_exact
+from truckdrone.routing.problem import Rules
 from tests.conftest import shared_path
 from tests.fstsp_instances import random_problem
 

@@ -16,13 +16,13 @@ from itertools import combinations, permutations, product
 
 import pytest
 
-from energy.errors import InputError
-from routing.evaluate import evaluate
-from routing.fstsp.exact import solve_exact
-from routing.fstsp.exact_tsp import chain_lower_bound, truck_only_tour
-from routing.problem import Problem, Rules
-from routing.solution import Solution, Sortie
-from routing.sorties import sortie_table
+from truckdrone.energy.errors import InputError
+from truckdrone.routing.evaluate import evaluate
+from truckdrone.routing.fstsp.exact import solve_exact
+from truckdrone.routing.fstsp.exact_tsp import chain_lower_bound, truck_only_tour
+from truckdrone.routing.problem import Problem, Rules
+from truckdrone.routing.solution import Solution, Sortie
+from truckdrone.routing.sorties import sortie_table
 from tests.fstsp_instances import random_problem
 
 RULES = {

@@ -11,12 +11,12 @@ import math
 
 import pytest
 
-from energy import model_names
-from energy.errors import InputError
-from routing.evaluate import evaluate
-from routing.fstsp import solve
-from routing.problem import Rules
-from routing.stop import MaxIterations, MaxRuntime, NoImprovement
+from truckdrone.energy import model_names
+from truckdrone.energy.errors import InputError
+from truckdrone.routing.evaluate import evaluate
+from truckdrone.routing.fstsp import solve
+from truckdrone.routing.problem import Rules
+from truckdrone.routing.stop import MaxIterations, MaxRuntime, NoImprovement
 from tests.fstsp_instances import random_problem
 
 
@@ -101,7 +101,7 @@ def test_initial_solution_is_never_made_worse():
 
 def test_initial_solution_with_missing_customers_is_completed():
     problem = build(8, 1, "mfstsp-nonlinear", seed=14)
-    from routing.solution import Solution
+    from truckdrone.routing.solution import Solution
     partial = Solution((0, 1, 2, 3, problem.end_depot))
     result = solve(problem, stop=MaxIterations(5), seed=0, initial=partial)
     check(problem, result)

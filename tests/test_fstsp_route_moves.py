@@ -5,11 +5,11 @@ import random
 import numpy as np
 import pytest
 
-from routing.evaluate import evaluate
-from routing.fstsp.construct import initial_plan
-from routing.fstsp.data import Data
-from routing.fstsp.insertion import Inserter
-from routing.fstsp.route_moves import _moved, improve_route, or_opt_deltas, rebuild, remap, retour, two_opt_deltas
+from truckdrone.routing.evaluate import evaluate
+from truckdrone.routing.fstsp.construct import initial_plan
+from truckdrone.routing.fstsp.data import Data
+from truckdrone.routing.fstsp.insertion import Inserter
+from truckdrone.routing.fstsp.route_moves import _moved, improve_route, or_opt_deltas, rebuild, remap, retour, two_opt_deltas
 from tests.fstsp_instances import random_problem
 
 

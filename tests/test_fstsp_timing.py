@@ -14,11 +14,11 @@ import random
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from routing.evaluate import evaluate, required_operations
-from routing.fstsp.data import Data
-from routing.fstsp.plan import Plan
-from routing.fstsp.timing import compute, parse_orders
-from routing.problem import Rules
+from truckdrone.routing.evaluate import evaluate, required_operations
+from truckdrone.routing.fstsp.data import Data
+from truckdrone.routing.fstsp.plan import Plan
+from truckdrone.routing.fstsp.timing import compute, parse_orders
+from truckdrone.routing.problem import Rules
 from tests.fstsp_instances import random_problem
 
 RULES = [Rules(), Rules(require_driver=False), Rules(require_truck_at_depot=False),
@@ -132,7 +132,7 @@ def test_cached_prefix_equals_full_sweep(seed, rules_index, k):
 @given(seed=st.integers(0, 10**6), rules_index=st.integers(0, len(RULES) - 1), k=st.integers(1, 3))
 def test_shifted_suffix_equals_full_sweep(seed, rules_index, k):
     """Insertions timed from a cached prefix with the shifted-suffix shortcut equal a full sweep."""
-    from routing.fstsp.insertion import Inserter
+    from truckdrone.routing.fstsp.insertion import Inserter
 
     data = data_for(rules_index, k, "mfstsp-nonlinear")
     rng = random.Random(seed)

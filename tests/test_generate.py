@@ -5,10 +5,10 @@ import json
 import numpy as np
 import pytest
 
-from energy import preset
-from energy.errors import InputError
-from instances.generate import generate
-from instances.json_format import problem_to_dict, read_problem, write_problem
+from truckdrone.energy import preset
+from truckdrone.energy.errors import InputError
+from truckdrone.instances.generate import generate
+from truckdrone.instances.json_format import problem_to_dict, read_problem, write_problem
 
 
 def test_same_seed_same_problem_other_seed_other_problem():

@@ -8,15 +8,15 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings, strategies as st
 
-from energy import Battery, Environment, get_model, preset
-from instances import examples_path, example_names, read_problem as read_any, read_solution as read_any_solution
-from instances.json_format import make_model, model_spec, problem_to_dict, read_problem, write_problem
-from instances.json_solution import read_solution, write_solution
-from instances.mfstsp import with_end_depot
-from instances.travel import distance_m, drone_legs, truck_times_s
-from routing.evaluate import evaluate
-from routing.problem import DroneType, Problem, Rules, Uav
-from routing.solution import Solution, Sortie
+from truckdrone.energy import Battery, Environment, get_model, preset
+from truckdrone.instances import examples_path, example_names, read_problem as read_any, read_solution as read_any_solution
+from truckdrone.instances.json_format import make_model, model_spec, problem_to_dict, read_problem, write_problem
+from truckdrone.instances.json_solution import read_solution, write_solution
+from truckdrone.instances.mfstsp import with_end_depot
+from truckdrone.instances.travel import distance_m, drone_legs, truck_times_s
+from truckdrone.routing.evaluate import evaluate
+from truckdrone.routing.problem import DroneType, Problem, Rules, Uav
+from truckdrone.routing.solution import Solution, Sortie
 
 finite = st.floats(min_value=0.0, max_value=1e4, allow_nan=False, allow_infinity=False)
 coordinate = st.floats(min_value=-5e4, max_value=5e4, allow_nan=False, allow_infinity=False)
@@ -222,7 +222,7 @@ def test_travel_from_coordinates_by_hand(tmp_path):
 
 
 def test_murray_chu_and_mfstsp_problems_round_trip(tmp_path):
-    from instances.murray_chu import read_problem as read_mc
+    from truckdrone.instances.murray_chu import read_problem as read_mc
     from tests.conftest import DATA
     p = read_mc(DATA / "murray_chu_tiny", endurance_min=40, rules="po")
     q = read_problem(write_problem(tmp_path / "mc.json", p))
@@ -235,8 +235,8 @@ def test_murray_chu_and_mfstsp_problems_round_trip(tmp_path):
 
 def test_model_without_recoverable_parameters_is_refused():
     """A model instantiated from its class (not through the registry) whose parameters are not attributes."""
-    from energy.errors import InputError
-    from energy.registry import model_class
+    from truckdrone.energy.errors import InputError
+    from truckdrone.energy.registry import model_class
     model = model_class("linear")(preset("dorling-hexa").drone)
     with pytest.raises(InputError, match="parameter 'beta1_w_per_kg' cannot be recovered"):
         model_spec(model)
@@ -250,7 +250,7 @@ def test_problem_to_dict_is_plain_json():
 
 
 def test_override_fleet_energy_and_size():
-    from instances.json_format import override_fleet
+    from truckdrone.instances.json_format import override_fleet
     p = read_problem(examples_path("clustered-10"))
     assert p.drone_ids == [1, 2]
     q = override_fleet(p, energy="unlimited", n_drones=4)

@@ -11,9 +11,9 @@ from pathlib import Path
 
 import pytest
 
-from instances.mfstsp import read_problem
-from instances.mfstsp_solution import read_solution
-from routing.evaluate import evaluate
+from truckdrone.instances.mfstsp import read_problem
+from truckdrone.instances.mfstsp_solution import read_solution
+from truckdrone.routing.evaluate import evaluate
 from tests.conftest import shared_path
 
 

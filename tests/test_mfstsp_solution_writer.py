@@ -2,9 +2,9 @@
 
 import pytest
 
-from instances.mfstsp import read_problem
-from instances.mfstsp_solution import read_solution, write_solution
-from routing.evaluate import evaluate
+from truckdrone.instances.mfstsp import read_problem
+from truckdrone.instances.mfstsp_solution import read_solution, write_solution
+from truckdrone.routing.evaluate import evaluate
 from tests.conftest import shared_path
 
 CASES = ["tbl_solutions_101_1_IP.csv", "tbl_solutions_104_4_Heuristic.csv", "tbl_solutions_102_3_IP.csv"]

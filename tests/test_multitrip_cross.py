@@ -6,9 +6,9 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from benchmarks.multitrip import load
-from benchmarks.multitrip_cross import GENERATED_FAMILY, CHENG_FAMILY, cross_evaluate, cross_frame, matrix, report_lines
-from routing.multitrip import solve
+from truckdrone.benchmarks.multitrip import load
+from truckdrone.benchmarks.multitrip_cross import GENERATED_FAMILY, CHENG_FAMILY, cross_evaluate, cross_frame, matrix, report_lines
+from truckdrone.routing.multitrip import solve
 
 
 def _params(energy):

@@ -9,14 +9,14 @@ import numpy as np
 import pytest
 
 from conftest import DATA, shared_path
-from energy import Battery
-from instances.mfstsp_multitrip import read_mfstsp_multitrip
-from routing.multitrip.evaluate import trip_energy
-from routing.multitrip.generate import generate
-from routing.multitrip.monotone import pruning_rule
-from routing.multitrip.pool import enumerate_trips
-from routing.multitrip.problem import ProblemError
-from routing.multitrip.trips import evaluate_trips
+from truckdrone.energy import Battery
+from truckdrone.instances.mfstsp_multitrip import read_mfstsp_multitrip
+from truckdrone.routing.multitrip.evaluate import trip_energy
+from truckdrone.routing.multitrip.generate import generate
+from truckdrone.routing.multitrip.monotone import pruning_rule
+from truckdrone.routing.multitrip.pool import enumerate_trips
+from truckdrone.routing.multitrip.problem import ProblemError
+from truckdrone.routing.multitrip.trips import evaluate_trips
 
 
 @pytest.mark.parametrize("energy", ["rh", "linear", "ld", "liu", "r3", "mfstsp-nonlinear", "tseng"])

@@ -8,12 +8,12 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from benchmarks import pyvrp_relaxed
-from benchmarks.pyvrp_relaxed import pyvrp_routes, pyvrp_row, recheck
-from routing.multitrip import servable_customers
-from routing.multitrip.evaluate import trip_energy
-from routing.multitrip.generate import generate
-from routing.multitrip.relaxed import range_limit_m
+from truckdrone.benchmarks import pyvrp_relaxed
+from truckdrone.benchmarks.pyvrp_relaxed import pyvrp_routes, pyvrp_row, recheck
+from truckdrone.routing.multitrip import servable_customers
+from truckdrone.routing.multitrip.evaluate import trip_energy
+from truckdrone.routing.multitrip.generate import generate
+from truckdrone.routing.multitrip.relaxed import range_limit_m
 
 
 @pytest.fixture(scope="module")

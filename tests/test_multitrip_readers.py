@@ -10,15 +10,15 @@ import numpy as np
 import pytest
 
 from conftest import DATA, shared_path
-from energy import preset
-from energy.errors import InputError
-from energy.specs import LB_TO_KG
-from instances.cheng import read_cheng
-from instances.errors import FormatError
-from instances.mfstsp_multitrip import read_mfstsp_multitrip
-from instances.multitrip_json import read_multitrip_json
-from routing.cli.solve_multitrip import run
-from routing.multitrip import solve
+from truckdrone.energy import preset
+from truckdrone.energy.errors import InputError
+from truckdrone.energy.specs import LB_TO_KG
+from truckdrone.instances.cheng import read_cheng
+from truckdrone.instances.errors import FormatError
+from truckdrone.instances.mfstsp_multitrip import read_mfstsp_multitrip
+from truckdrone.instances.multitrip_json import read_multitrip_json
+from truckdrone.cli.solve_multitrip import run
+from truckdrone.routing.multitrip import solve
 
 CHENG = """CustNum\t2
 DroneNum\t1

@@ -9,9 +9,9 @@ import math
 import numpy as np
 import pytest
 
-from routing.multitrip import solve
-from routing.multitrip.evaluate import trip_energy
-from routing.multitrip.generate import generate
+from truckdrone.routing.multitrip import solve
+from truckdrone.routing.multitrip.evaluate import trip_energy
+from truckdrone.routing.multitrip.generate import generate
 
 
 def _partitions(items):
@@ -140,8 +140,8 @@ def test_unservable_customers_are_reported():
 
 
 def test_evaluator_flags_broken_solutions():
-    from routing.multitrip.evaluate import evaluate
-    from routing.multitrip.solution import MultiTripSolution, Trip
+    from truckdrone.routing.multitrip.evaluate import evaluate
+    from truckdrone.routing.multitrip.solution import MultiTripSolution, Trip
 
     problem = generate(4, 1, seed=1, side_m=2000.0, capacity_kg=1.0, turnaround_s=60.0)
     good = solve(problem, method="exact", time_limit_s=10).solution
@@ -160,7 +160,7 @@ def test_evaluator_flags_broken_solutions():
 
 
 def test_soc_aware_battery_is_used_for_feasibility():
-    lipo = pytest.importorskip("energy.lipo.battery")
+    lipo = pytest.importorskip("truckdrone.energy.lipo.battery")
     problem = generate(4, 2, seed=6, side_m=1500.0, capacity_kg=1.0)
     battery = lipo.LipoBattery()
     cls = dataclasses.replace(problem.fleet[0], battery=battery)

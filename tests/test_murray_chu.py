@@ -9,9 +9,9 @@ import re
 import numpy as np
 import pytest
 
-from instances.murray_chu import is_problem_folder, read_problem
-from routing.evaluate import evaluate
-from routing.solution import Solution, Sortie
+from truckdrone.instances.murray_chu import is_problem_folder, read_problem
+from truckdrone.routing.evaluate import evaluate
+from truckdrone.routing.solution import Solution, Sortie
 from tests.conftest import DATA, shared_path
 
 TINY = DATA / "murray_chu_tiny"

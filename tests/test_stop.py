@@ -2,8 +2,8 @@
 
 import pytest
 
-from energy.errors import InputError
-from routing.stop import MaxIterations, MaxRuntime, MultipleCriteria, NoImprovement, Phase
+from truckdrone.energy.errors import InputError
+from truckdrone.routing.stop import MaxIterations, MaxRuntime, MultipleCriteria, NoImprovement, Phase
 
 
 def test_max_iterations_counts_calls():

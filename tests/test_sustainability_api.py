@@ -6,8 +6,8 @@ import math
 import numpy as np
 import pytest
 
-from energy.errors import InputError, SpecError
-from energy.sustainability import (DIESEL_VAN, E_VAN, MD4_3000, UAV, CPFHAssumptions, EmissionFactors,
+from truckdrone.energy.errors import InputError, SpecError
+from truckdrone.energy.sustainability import (DIESEL_VAN, E_VAN, MD4_3000, UAV, CPFHAssumptions, EmissionFactors,
                                    GroundVehicle, breakeven_customers, cost_per_flying_hour,
                                    fuel_wh_per_km_from_mpg, ground_energy_j_per_m, ground_vehicle, plan_report,
                                    rho_n, rho_one, route_distance_km, uav, uav_energy_j_per_m,
@@ -48,7 +48,7 @@ def test_route_distance_small_n_is_shorter():
 
 
 def test_uav_energy_from_model_is_round_trip_mean():
-    from energy import get_model, preset
+    from truckdrone.energy import get_model, preset
 
     p = preset("md4-3000")
     model = get_model("ld", p.drone, p.environment)
@@ -130,7 +130,7 @@ def test_plan_report_rejects_bad_input(kwargs, field):
 def test_ld_model_round_trip_is_figliozzi_e1u():
     # The ld model's loaded/empty mean with eta_r (Zhang et al. 2020 eq. 5) is Figliozzi's e1u of §6.1:
     # g m (1 + c_m) / (2 theta eta_p eta_r), to rounding error.
-    from energy import get_model, preset
+    from truckdrone.energy import get_model, preset
 
     p = preset("md4-3000")
     model = get_model("ld", p.drone, p.environment, recharging_efficiency=0.73)

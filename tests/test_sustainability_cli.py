@@ -4,7 +4,7 @@ import json
 
 import pytest
 
-from routing.cli.main import main
+from truckdrone.cli.main import main
 
 
 def run(capsys, *argv):

@@ -10,7 +10,7 @@ docs/sustainability.md gives both numbers.
 import numpy as np
 import pytest
 
-from energy.sustainability import (DIESEL_VAN, DIESEL_VAN_PHASE, E_TRICYCLE, E_TRUCK, E_VAN, FIGLIOZZI_FACTORS,
+from truckdrone.energy.sustainability import (DIESEL_VAN, DIESEL_VAN_PHASE, E_TRICYCLE, E_TRUCK, E_VAN, FIGLIOZZI_FACTORS,
                                    FIGLIOZZI_FACTORS_AS_PRINTED, MD4_3000, TABLE4_SCENARIOS, TABLE9_RANGE_KM,
                                    TABLE9_UTILIZATION, TRICYCLE_PHASE, CPFHAssumptions, breakeven_table,
                                    cost_per_flying_hour, implied_lift_to_drag, kg_co2e_per_km, one_to_one,
@@ -61,8 +61,8 @@ def test_ld_model_with_figliozzi_efficiencies_gives_table3_energy():
     # §6.2: eta_p eta_r = 0.90 x 0.73 = 0.66.  The L/D that makes e1u = 21.6 Wh/km is 2.42; the ld model with
     # the md4-3000 preset (r = 2.4, rounded) and eta_r = 0.73 must then give 21.6 x 2.42 / 2.4 = 21.78 Wh/km,
     # i.e. 21.6 within the 0.8 % that the rounding of r explains.
-    from energy import get_model, preset
-    from energy.sustainability import uav_wh_per_km_from_model
+    from truckdrone.energy import get_model, preset
+    from truckdrone.energy.sustainability import uav_wh_per_km_from_model
 
     lift_to_drag = implied_lift_to_drag(21.6, 15.1, 10.1 / 15.1, 0.90, 0.73)
     assert lift_to_drag == pytest.approx(2.42, abs=0.005)

@@ -5,9 +5,9 @@
 >>> battery.soc_after([80.0, 90.0], [60.0, 120.0])
 """
 
-from energy.lipo.battery import LipoBattery
-from energy.lipo.cell import CRM2006_PL383562, EcmCell, LipoPack, PackState, baek2018_pack
-from energy.lipo.integrate import Discharge, discharge, time_to_cutoff_s
+from truckdrone.energy.lipo.battery import LipoBattery
+from truckdrone.energy.lipo.cell import CRM2006_PL383562, EcmCell, LipoPack, PackState, baek2018_pack
+from truckdrone.energy.lipo.integrate import Discharge, discharge, time_to_cutoff_s
 
 __all__ = ["CRM2006_PL383562", "Discharge", "EcmCell", "LipoBattery", "LipoPack", "PackState",
            "baek2018_pack", "discharge", "time_to_cutoff_s"]

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from energy.errors import SpecError
-from energy.lipo.cell import LipoPack, PackState, baek2018_pack
-from energy.lipo.integrate import Discharge, discharge, time_to_cutoff_s
+from truckdrone.energy.errors import SpecError
+from truckdrone.energy.lipo.cell import LipoPack, PackState, baek2018_pack
+from truckdrone.energy.lipo.integrate import Discharge, discharge, time_to_cutoff_s
 
 
 class LipoBattery:

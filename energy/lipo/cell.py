@@ -28,7 +28,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from energy.errors import SpecError
+from truckdrone.energy.errors import SpecError
 
 SOC_FIT_FLOOR = 0.02
 """Lowest SoC at which the RC fits are evaluated: below ~1.1 % the published

@@ -34,8 +34,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from energy.lipo import scalar
-from energy.lipo.cell import LipoPack, PackState
+from truckdrone.energy.lipo import scalar
+from truckdrone.energy.lipo.cell import LipoPack, PackState
 
 
 @dataclass(frozen=True)

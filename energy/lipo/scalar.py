@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 
-from energy.lipo.cell import SOC_FIT_FLOOR, LipoPack
+from truckdrone.energy.lipo.cell import SOC_FIT_FLOOR, LipoPack
 
 
 def circuit(pack: LipoPack, soc: float):

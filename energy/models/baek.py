@@ -35,8 +35,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from energy.errors import SpecError
-from energy.models.base import EnergyModel
+from truckdrone.energy.errors import SpecError
+from truckdrone.energy.models.base import EnergyModel
 
 MOTOR_POWER_COEFFICIENTS = (2.258e-7, 3.866e-5, 5.137e-3, 2.616)
 """Eq. (6) of Baek et al. (2018): g(ω) = c₃ω³ + c₂ω² + c₁ω + c₀ [W], ω in rad/s."""

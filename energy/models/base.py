@@ -18,9 +18,9 @@ from typing import ClassVar
 
 import numpy as np
 
-from energy.battery import BatteryModel
-from energy.profile import FlightProfile, SegmentKind
-from energy.specs import Drone, Environment, segment_energy_j
+from truckdrone.energy.battery import BatteryModel
+from truckdrone.energy.profile import FlightProfile, SegmentKind
+from truckdrone.energy.specs import Drone, Environment, segment_energy_j
 
 
 class EnergyModel(ABC):

@@ -1,15 +1,15 @@
 """Registers every built-in energy model (imported by :mod:`energy.registry`)."""
 
-from energy.models.baek import BaekArDrone
-from energy.models.dandrea import LiftToDrag
-from energy.models.dorling import DorlingLinear, RotorcraftHover
-from energy.models.fixed import FixedRange, FixedTime, Unlimited
-from energy.models.kirschstein import Kirschstein
-from energy.models.liu import Liu
-from energy.models.murray_raj import MurrayRajLinear, MurrayRajNonlinear
-from energy.models.stolaroff import Stolaroff
-from energy.models.tseng import TsengRegression
-from energy.registry import register
+from truckdrone.energy.models.baek import BaekArDrone
+from truckdrone.energy.models.dandrea import LiftToDrag
+from truckdrone.energy.models.dorling import DorlingLinear, RotorcraftHover
+from truckdrone.energy.models.fixed import FixedRange, FixedTime, Unlimited
+from truckdrone.energy.models.kirschstein import Kirschstein
+from truckdrone.energy.models.liu import Liu
+from truckdrone.energy.models.murray_raj import MurrayRajLinear, MurrayRajNonlinear
+from truckdrone.energy.models.stolaroff import Stolaroff
+from truckdrone.energy.models.tseng import TsengRegression
+from truckdrone.energy.registry import register
 
 for _cls in (FixedRange, FixedTime, Unlimited, MurrayRajNonlinear, MurrayRajLinear, LiftToDrag, RotorcraftHover, DorlingLinear, TsengRegression, BaekArDrone, Stolaroff, Kirschstein, Liu):
     register(_cls)

@@ -37,8 +37,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from energy.errors import SpecError
-from energy.models.base import EnergyModel
+from truckdrone.energy.errors import SpecError
+from truckdrone.energy.models.base import EnergyModel
 
 
 class LiftToDrag(EnergyModel):

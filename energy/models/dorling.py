@@ -29,8 +29,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from energy.errors import SpecError, UnknownNameError
-from energy.models.base import EnergyModel
+from truckdrone.energy.errors import SpecError, UnknownNameError
+from truckdrone.energy.models.base import EnergyModel
 
 
 def _broadcast(power, *args) -> np.ndarray:

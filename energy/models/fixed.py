@@ -11,9 +11,9 @@ import math
 
 import numpy as np
 
-from energy.errors import SpecError
-from energy.models.base import LimitModel
-from energy.profile import FlightProfile
+from truckdrone.energy.errors import SpecError
+from truckdrone.energy.models.base import LimitModel
+from truckdrone.energy.profile import FlightProfile
 
 ONE_DAY_S = 86_400.0
 """The stand-in for 'unlimited' endurance in Murray & Raj's code [s]."""

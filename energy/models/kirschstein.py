@@ -48,10 +48,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from energy.errors import SpecError
-from energy.models.base import EnergyModel
-from energy.models.rotor import disc_flow, drag_area_m2, induced_velocity, profile_factors
-from energy.profile import FlightProfile, Segment, SegmentKind
+from truckdrone.energy.errors import SpecError
+from truckdrone.energy.models.base import EnergyModel
+from truckdrone.energy.models.rotor import disc_flow, drag_area_m2, induced_velocity, profile_factors
+from truckdrone.energy.profile import FlightProfile, Segment, SegmentKind
 
 
 class Kirschstein(EnergyModel):

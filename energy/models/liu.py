@@ -37,9 +37,9 @@ import math
 
 import numpy as np
 
-from energy.errors import SpecError
-from energy.models.base import EnergyModel
-from energy.models.rotor import drag_area_m2, profile_factors
+from truckdrone.energy.errors import SpecError
+from truckdrone.energy.models.base import EnergyModel
+from truckdrone.energy.models.rotor import drag_area_m2, profile_factors
 
 
 class Liu(EnergyModel):

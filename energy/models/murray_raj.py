@@ -15,8 +15,8 @@ import math
 
 import numpy as np
 
-from energy.errors import SpecError
-from energy.models.base import EnergyModel
+from truckdrone.energy.errors import SpecError
+from truckdrone.energy.models.base import EnergyModel
 
 _G = 9.8                       # gravity used by the code [m/s²]
 _COS_ANGLE = math.cos(math.radians(10.0))  # angle of attack 10°

@@ -22,7 +22,7 @@ import math
 
 import numpy as np
 
-from energy.errors import SpecError
+from truckdrone.energy.errors import SpecError
 
 _PAYLOAD_EPS_KG = 1e-9
 """A mass this far above body + battery counts as carrying a parcel [kg]."""

@@ -40,8 +40,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from energy.models.base import EnergyModel
-from energy.models.rotor import disc_flow, drag_area_m2, induced_velocity
+from truckdrone.energy.models.base import EnergyModel
+from truckdrone.energy.models.rotor import disc_flow, drag_area_m2, induced_velocity
 
 
 class Stolaroff(EnergyModel):

@@ -38,8 +38,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from energy.errors import SpecError, UnknownNameError
-from energy.models.base import EnergyModel
+from truckdrone.energy.errors import SpecError, UnknownNameError
+from truckdrone.energy.models.base import EnergyModel
 
 GRAMS_PER_KG = 1000.0
 

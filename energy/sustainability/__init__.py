@@ -14,18 +14,18 @@ Vehicles Technologies*, Final Report, Freight Mobility Research Institute.
 * :mod:`~energy.sustainability.plan` — per-delivery report of a solved plan.
 """
 
-from energy.sustainability.comparison import (DEFAULT_K_L, TABLE4_SCENARIOS, OneToOne, breakeven_table,
+from truckdrone.energy.sustainability.comparison import (DEFAULT_K_L, TABLE4_SCENARIOS, OneToOne, breakeven_table,
                                               one_to_one, uav_from_energy_preset,
                                               uav_wh_per_km_from_model)
-from energy.sustainability.cost import CPFH, CPFHAssumptions, cost_per_flying_hour
-from energy.sustainability.formulas import (breakeven_customers, ground_energy_j_per_m, implied_lift_to_drag,
+from truckdrone.energy.sustainability.cost import CPFH, CPFHAssumptions, cost_per_flying_hour
+from truckdrone.energy.sustainability.formulas import (breakeven_customers, ground_energy_j_per_m, implied_lift_to_drag,
                                             kg_co2e_per_km, rho_n, rho_one, rho_one_decomposition,
                                             route_distance_km, uav_energy_j_per_m)
-from energy.sustainability.lifecycle import (DIESEL_VAN_PHASE, TABLE9_RANGE_KM, TABLE9_UTILIZATION,
+from truckdrone.energy.sustainability.lifecycle import (DIESEL_VAN_PHASE, TABLE9_RANGE_KM, TABLE9_UTILIZATION,
                                              TRICYCLE_PHASE, PerDelivery, Utilization, VehiclePhase,
                                              per_delivery, table9_utilization, uav_vehicle_phase)
-from energy.sustainability.plan import plan_report
-from energy.sustainability.vehicles import (DIESEL_VAN, E_TRICYCLE, E_TRUCK, E_VAN, FIGLIOZZI_FACTORS,
+from truckdrone.energy.sustainability.plan import plan_report
+from truckdrone.energy.sustainability.vehicles import (DIESEL_VAN, E_TRICYCLE, E_TRUCK, E_VAN, FIGLIOZZI_FACTORS,
                                             FIGLIOZZI_FACTORS_AS_PRINTED, GROUND_VEHICLES, MD4_3000, UAV,
                                             UAVS, EmissionFactors, GroundVehicle, fuel_wh_per_km_from_mpg,
                                             ground_vehicle, uav)

@@ -12,10 +12,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from energy.errors import SpecError
-from energy.sustainability.formulas import (J_PER_M_TO_WH_PER_KM, breakeven_customers, kg_co2e_per_km,
+from truckdrone.energy.errors import SpecError
+from truckdrone.energy.sustainability.formulas import (J_PER_M_TO_WH_PER_KM, breakeven_customers, kg_co2e_per_km,
                                             rho_one, rho_one_decomposition)
-from energy.sustainability.vehicles import FIGLIOZZI_FACTORS, UAV, EmissionFactors, GroundVehicle
+from truckdrone.energy.sustainability.vehicles import FIGLIOZZI_FACTORS, UAV, EmissionFactors, GroundVehicle
 
 DEFAULT_K_L = 0.72
 """Local circuity factor k_l used to reproduce Tables 4, 6 and 7.

@@ -20,8 +20,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from energy.errors import SpecError
-from energy.sustainability.vehicles import check_numbers
+from truckdrone.energy.errors import SpecError
+from truckdrone.energy.sustainability.vehicles import check_numbers
 
 
 @dataclass(frozen=True)

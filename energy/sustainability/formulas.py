@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from energy.errors import SpecError
+from truckdrone.energy.errors import SpecError
 
 J_PER_M_TO_WH_PER_KM = 1.0 / 3.6
 """1 J/m = 1000 J/km = 1/3.6 Wh/km."""

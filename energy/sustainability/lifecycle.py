@@ -9,8 +9,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from energy.errors import SpecError, UnknownNameError
-from energy.sustainability.vehicles import check_numbers
+from truckdrone.energy.errors import SpecError, UnknownNameError
+from truckdrone.energy.sustainability.vehicles import check_numbers
 
 
 @dataclass(frozen=True)

@@ -16,9 +16,9 @@ from collections.abc import Sequence
 import numpy as np
 import pandas as pd
 
-from energy.errors import SpecError
-from energy.sustainability.cost import CPFH
-from energy.sustainability.vehicles import DIESEL_VAN, FIGLIOZZI_FACTORS, EmissionFactors, GroundVehicle
+from truckdrone.energy.errors import SpecError
+from truckdrone.energy.sustainability.cost import CPFH
+from truckdrone.energy.sustainability.vehicles import DIESEL_VAN, FIGLIOZZI_FACTORS, EmissionFactors, GroundVehicle
 
 COLUMNS = ["deliveries", "distance_km", "energy_wh", "co2e_kg", "vehicle_phase_co2e_kg", "lifecycle_co2e_kg",
            "cost_usd", "energy_wh_per_delivery", "co2e_kg_per_delivery", "lifecycle_co2e_kg_per_delivery",

@@ -14,8 +14,8 @@ import math
 from dataclasses import dataclass
 from typing import Literal
 
-from energy.errors import SpecError, UnknownNameError
-from energy.specs import LB_TO_KG
+from truckdrone.energy.errors import SpecError, UnknownNameError
+from truckdrone.energy.specs import LB_TO_KG
 
 US_GALLON_L = 3.785411784
 """Litres per US gallon."""

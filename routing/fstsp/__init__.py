@@ -7,8 +7,8 @@
 >>> truck_work_bound(problem, time_limit_s=30).bound_s          # doctest: +SKIP
 """
 
-from routing.fstsp.bound import Bound, truck_work_bound
-from routing.fstsp.search import Progress, SearchParameters
-from routing.fstsp.solver import solve
+from truckdrone.routing.fstsp.bound import Bound, truck_work_bound
+from truckdrone.routing.fstsp.search import Progress, SearchParameters
+from truckdrone.routing.fstsp.solver import solve
 
 __all__ = ["solve", "Progress", "SearchParameters", "truck_work_bound", "Bound"]

@@ -33,8 +33,8 @@ from dataclasses import dataclass
 import numpy as np
 from ortools.sat.python import cp_model
 
-from routing.problem import Problem
-from routing.sorties import sortie_table
+from truckdrone.routing.problem import Problem
+from truckdrone.routing.sorties import sortie_table
 
 SCALE = 1000
 """Times enter CP-SAT in ms, rounded down."""

@@ -10,12 +10,12 @@ from __future__ import annotations
 
 import random
 
-from routing.fstsp.data import Data
-from routing.fstsp.insertion import Inserter
-from routing.fstsp.plan import Plan
-from routing.fstsp.search import improve_each
-from routing.fstsp.timing import Timing, compute
-from routing.fstsp.tsp import truck_tour
+from truckdrone.routing.fstsp.data import Data
+from truckdrone.routing.fstsp.insertion import Inserter
+from truckdrone.routing.fstsp.plan import Plan
+from truckdrone.routing.fstsp.search import improve_each
+from truckdrone.routing.fstsp.timing import Timing, compute
+from truckdrone.routing.fstsp.tsp import truck_tour
 
 
 def tsp_plan(data: Data, time_limit_s: float, solution_limit: int) -> tuple[Plan, Timing]:
@@ -69,7 +69,7 @@ def relaxed_plan(data: Data, inserter: Inserter, rng: random.Random, time_limit_
     ``deterministic``: ``time_limit_s`` is CP-SAT's deterministic time, so
     that the plan does not depend on the machine's speed.
     """
-    from routing.fstsp.bound import truck_work_bound
+    from truckdrone.routing.fstsp.bound import truck_work_bound
 
     found = truck_work_bound(data.problem, time_limit_s, fleet=False, deterministic=deterministic)
     route = truck_tour(data.tau, list(found.truck_stops), 0, data.c1, max(time_limit_s, 1.0), solution_limit)

@@ -12,8 +12,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from routing.problem import Problem
-from routing.sorties import SortieTable, sortie_table
+from truckdrone.routing.problem import Problem
+from truckdrone.routing.sorties import SortieTable, sortie_table
 
 
 @dataclass(frozen=True, eq=False)

@@ -10,9 +10,9 @@ import random
 
 import numpy as np
 
-from routing.fstsp.data import Data
-from routing.fstsp.plan import Plan
-from routing.fstsp.timing import Timing, compute
+from truckdrone.routing.fstsp.data import Data
+from truckdrone.routing.fstsp.plan import Plan
+from truckdrone.routing.fstsp.timing import Timing, compute
 
 
 def remove(plan: Plan, customers, c1: int) -> tuple[Plan, list[int]]:

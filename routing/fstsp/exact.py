@@ -28,15 +28,15 @@ from typing import Callable
 
 from ortools.sat.python import cp_model
 
-from energy.errors import InputError
-from routing.evaluate import evaluate
-from routing.fstsp import exact_dp, exact_model
-from routing.fstsp.bound import held_times
-from routing.fstsp.exact_model import Model, drone_types, floor_units
-from routing.fstsp.exact_tsp import chain_lower_bound, truck_only_tour
-from routing.problem import Problem
-from routing.result import SolveResult, Statistics
-from routing.solution import Evaluation, Solution, Sortie
+from truckdrone.energy.errors import InputError
+from truckdrone.routing.evaluate import evaluate
+from truckdrone.routing.fstsp import exact_dp, exact_model
+from truckdrone.routing.fstsp.bound import held_times
+from truckdrone.routing.fstsp.exact_model import Model, drone_types, floor_units
+from truckdrone.routing.fstsp.exact_tsp import chain_lower_bound, truck_only_tour
+from truckdrone.routing.problem import Problem
+from truckdrone.routing.result import SolveResult, Statistics
+from truckdrone.routing.solution import Evaluation, Solution, Sortie
 
 METHODS = ("auto", "cp-sat", "dp")
 """Values of ``method``."""

@@ -35,9 +35,9 @@ import time
 
 import numpy as np
 
-from routing.problem import Problem
-from routing.solution import Solution, Sortie
-from routing.sorties import sortie_table
+from truckdrone.routing.problem import Problem
+from truckdrone.routing.solution import Solution, Sortie
+from truckdrone.routing.sorties import sortie_table
 
 DP_MAX_CUSTOMERS = 12
 """Largest number of customers the dynamic programme takes on."""

@@ -64,9 +64,9 @@ from dataclasses import dataclass, field
 import numpy as np
 from ortools.sat.python import cp_model
 
-from energy.errors import InputError
-from routing.problem import DroneType, Problem
-from routing.sorties import sortie_table
+from truckdrone.energy.errors import InputError
+from truckdrone.routing.problem import DroneType, Problem
+from truckdrone.routing.sorties import sortie_table
 
 _EPS = 1e-7
 """Guard of the floor/ceil roundings against binary noise, in units."""

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from routing.problem import Problem
+from truckdrone.routing.problem import Problem
 
 HELD_KARP_MAX = 14
 """Largest number of customers solved by Held–Karp (2^14 × 14 × 14 steps)."""

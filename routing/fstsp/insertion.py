@@ -12,9 +12,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from routing.fstsp.data import Data
-from routing.fstsp.plan import Plan
-from routing.fstsp.timing import Timing, compute
+from truckdrone.routing.fstsp.data import Data
+from truckdrone.routing.fstsp.plan import Plan
+from truckdrone.routing.fstsp.timing import Timing, compute
 
 MAX_ROUNDS = 3
 """Endurance rounds allowed when timing an option (see :func:`routing.fstsp.timing.compute`)."""

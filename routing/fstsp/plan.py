@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from routing.solution import Solution, Sortie
+from truckdrone.routing.solution import Solution, Sortie
 
 
 @dataclass

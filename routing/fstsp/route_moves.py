@@ -17,12 +17,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from routing.fstsp.data import Data
-from routing.fstsp.destroy import remove_feasible
-from routing.fstsp.insertion import Inserter
-from routing.fstsp.plan import Plan
-from routing.fstsp.timing import Timing
-from routing.fstsp.tsp import truck_tour
+from truckdrone.routing.fstsp.data import Data
+from truckdrone.routing.fstsp.destroy import remove_feasible
+from truckdrone.routing.fstsp.insertion import Inserter
+from truckdrone.routing.fstsp.plan import Plan
+from truckdrone.routing.fstsp.timing import Timing
+from truckdrone.routing.fstsp.tsp import truck_tour
 
 EPS = 1e-6
 

@@ -19,13 +19,13 @@ import random
 import time
 from dataclasses import dataclass, field
 
-from routing.fstsp import destroy
-from routing.fstsp.data import Data
-from routing.fstsp.insertion import Inserter
-from routing.fstsp.plan import Plan
-from routing.fstsp.route_moves import improve_route
-from routing.fstsp.timing import Timing
-from routing.stop import StoppingCriterion
+from truckdrone.routing.fstsp import destroy
+from truckdrone.routing.fstsp.data import Data
+from truckdrone.routing.fstsp.insertion import Inserter
+from truckdrone.routing.fstsp.plan import Plan
+from truckdrone.routing.fstsp.route_moves import improve_route
+from truckdrone.routing.fstsp.timing import Timing
+from truckdrone.routing.stop import StoppingCriterion
 
 
 @dataclass(frozen=True)
@@ -138,7 +138,7 @@ def alns(data: Data, plan: Plan, timing: Timing, stop: StoppingCriterion, rng: r
     t0 = params.start_temperature * timing.makespan / max(n_cust, 1)
     seen = set()
     since_best = 0
-    from routing.fstsp.construct import reroute
+    from truckdrone.routing.fstsp.construct import reroute
 
     while not stop(state.best_timing.makespan):
         state.iterations += 1

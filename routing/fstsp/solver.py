@@ -6,19 +6,19 @@ import math
 import random
 import time
 
-from energy.errors import InputError
-from routing.evaluate import evaluate
-from routing.fstsp import destroy
-from routing.fstsp.construct import initial_plan, relaxed_plan
-from routing.fstsp.data import Data
-from routing.fstsp.insertion import Inserter
-from routing.fstsp.plan import Plan
-from routing.fstsp.search import SearchParameters, SearchState, alns
-from routing.fstsp.timing import compute
-from routing.problem import Problem
-from routing.result import SolveResult, Statistics
-from routing.solution import Solution
-from routing.stop import MaxRuntime, Phase, StoppingCriterion
+from truckdrone.energy.errors import InputError
+from truckdrone.routing.evaluate import evaluate
+from truckdrone.routing.fstsp import destroy
+from truckdrone.routing.fstsp.construct import initial_plan, relaxed_plan
+from truckdrone.routing.fstsp.data import Data
+from truckdrone.routing.fstsp.insertion import Inserter
+from truckdrone.routing.fstsp.plan import Plan
+from truckdrone.routing.fstsp.search import SearchParameters, SearchState, alns
+from truckdrone.routing.fstsp.timing import compute
+from truckdrone.routing.problem import Problem
+from truckdrone.routing.result import SolveResult, Statistics
+from truckdrone.routing.solution import Solution
+from truckdrone.routing.stop import MaxRuntime, Phase, StoppingCriterion
 
 
 def _from_initial(data: Data, inserter: Inserter, solution: Solution):

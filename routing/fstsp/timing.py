@@ -29,7 +29,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from routing.fstsp.data import Data
+from truckdrone.routing.fstsp.data import Data
 
 S, L, R = 0, 1, 2
 INF = math.inf

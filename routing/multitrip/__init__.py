@@ -18,12 +18,12 @@ from __future__ import annotations
 
 import time
 
-from energy.errors import InputError
-from routing.multitrip.evaluate import evaluate
-from routing.multitrip.problem import DroneClass, MultiTripProblem, ProblemError, legs_from_points
-from routing.multitrip.solution import MultiTripEvaluation, MultiTripSolution, Trip
-from routing.multitrip.trips import evaluate_trips
-from routing.result import SolveResult, Statistics
+from truckdrone.energy.errors import InputError
+from truckdrone.routing.multitrip.evaluate import evaluate
+from truckdrone.routing.multitrip.problem import DroneClass, MultiTripProblem, ProblemError, legs_from_points
+from truckdrone.routing.multitrip.solution import MultiTripEvaluation, MultiTripSolution, Trip
+from truckdrone.routing.multitrip.trips import evaluate_trips
+from truckdrone.routing.result import SolveResult, Statistics
 
 __all__ = ["DroneClass", "MultiTripEvaluation", "MultiTripProblem", "MultiTripSolution", "ProblemError", "Trip",
            "evaluate", "legs_from_points", "servable_customers", "solve"]
@@ -77,8 +77,8 @@ def solve(problem: MultiTripProblem, method: str = "heuristic", time_limit_s: fl
     bound = None
     trace: tuple = ()
     if method == "exact":
-        from routing.multitrip.solve_exact import solve_exact
-        from routing.multitrip.solve_heuristic import solve_heuristic
+        from truckdrone.routing.multitrip.solve_exact import solve_exact
+        from truckdrone.routing.multitrip.solve_heuristic import solve_heuristic
         hint = None
         if problem.n_customers > WARM_START_MIN_CUSTOMERS and servable:
             warm_s = min(WARM_START_SHARE * time_limit_s, WARM_START_MAX_S)
@@ -94,7 +94,7 @@ def solve(problem: MultiTripProblem, method: str = "heuristic", time_limit_s: fl
         evaluations = pool.checks
         iterations = len(pool)
     else:
-        from routing.multitrip.solve_heuristic import solve_heuristic
+        from truckdrone.routing.multitrip.solve_heuristic import solve_heuristic
         plan, search, trace = solve_heuristic(problem, servable, time_limit_s=time_limit_s * (1 - HEURISTIC_PAIR_SHARE),
                                               seed=seed, pair_time_s=time_limit_s * HEURISTIC_PAIR_SHARE)
         trips = plan.trips

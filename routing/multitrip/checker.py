@@ -8,9 +8,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from routing.multitrip.problem import MultiTripProblem
-from routing.multitrip.schedule import PlannedTrip
-from routing.multitrip.trips import evaluate_trips
+from truckdrone.routing.multitrip.problem import MultiTripProblem
+from truckdrone.routing.multitrip.schedule import PlannedTrip
+from truckdrone.routing.multitrip.trips import evaluate_trips
 
 MAX_PERMUTED = 6
 """Trips up to this length are re-ordered by trying every order."""

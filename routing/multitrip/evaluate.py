@@ -15,9 +15,9 @@ import math
 
 import numpy as np
 
-from energy.profile import FlightProfile, Segment, SegmentKind as K
-from routing.multitrip.problem import MultiTripProblem
-from routing.multitrip.solution import MultiTripEvaluation, MultiTripSolution, Trip, TripReport
+from truckdrone.energy.profile import FlightProfile, Segment, SegmentKind as K
+from truckdrone.routing.multitrip.problem import MultiTripProblem
+from truckdrone.routing.multitrip.solution import MultiTripEvaluation, MultiTripSolution, Trip, TripReport
 
 TOL_S = 1e-6
 """Time tolerance [s]."""

@@ -6,8 +6,8 @@ import math
 
 import numpy as np
 
-from energy import get_model, preset
-from routing.multitrip.problem import DroneClass, MultiTripProblem, legs_from_points
+from truckdrone.energy import get_model, preset
+from truckdrone.routing.multitrip.problem import DroneClass, MultiTripProblem, legs_from_points
 
 
 def generate(n_customers: int, n_drones: int = 2, seed: int = 0, energy: str = "rh", drone_preset: str = "zhang-small",

@@ -28,9 +28,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from energy.models.base import LimitModel
-from energy.specs import Battery
-from routing.multitrip.problem import DroneClass, MultiTripProblem
+from truckdrone.energy.models.base import LimitModel
+from truckdrone.energy.specs import Battery
+from truckdrone.routing.multitrip.problem import DroneClass, MultiTripProblem
 
 MASS_GRID_POINTS = 401
 """Points of the mass grid on which powers are compared."""

@@ -17,9 +17,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from routing.multitrip.monotone import energy_lower_bound_j, pruning_rule
-from routing.multitrip.problem import MultiTripProblem
-from routing.multitrip.trips import TripData, evaluate_trips
+from truckdrone.routing.multitrip.monotone import energy_lower_bound_j, pruning_rule
+from truckdrone.routing.multitrip.problem import MultiTripProblem
+from truckdrone.routing.multitrip.trips import TripData, evaluate_trips
 
 CHUNK_ROWS = 50_000
 """Trips evaluated per vectorised call."""

@@ -19,10 +19,10 @@ from typing import Literal
 
 import numpy as np
 
-from energy.battery import BatteryModel
-from energy.errors import SpecError
-from energy.models.base import EnergyModel
-from energy.specs import Drone
+from truckdrone.energy.battery import BatteryModel
+from truckdrone.energy.errors import SpecError
+from truckdrone.energy.models.base import EnergyModel
+from truckdrone.energy.specs import Drone
 
 OBJECTIVES = ("makespan", "energy", "flight_time", "drones")
 """Objective names: end of the last trip [s], total trip energy [J], total
@@ -137,7 +137,7 @@ class DroneClass:
         """The model the solvers evaluate: ``model``, behind :class:`energy.cache.CachedModel`
         for the models whose power needs an induced-velocity solve (``r2``, ``r3``)."""
         if self.model.name in CACHED_MODELS:
-            from energy.cache import CachedModel
+            from truckdrone.energy.cache import CachedModel
             return CachedModel(self.model)
         return self.model
 

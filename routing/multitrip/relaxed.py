@@ -17,8 +17,8 @@ import math
 import numpy as np
 from ortools.constraint_solver import pywrapcp, routing_enums_pb2
 
-from energy.models.fixed import FixedRange, FixedTime, Unlimited
-from routing.multitrip.problem import DroneClass, MultiTripProblem
+from truckdrone.energy.models.fixed import FixedRange, FixedTime, Unlimited
+from truckdrone.routing.multitrip.problem import DroneClass, MultiTripProblem
 
 TIME_UNIT = 10.0
 """Routing time units per second (0.1 s)."""

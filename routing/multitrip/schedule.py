@@ -16,8 +16,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from routing.multitrip.problem import MultiTripProblem
-from routing.multitrip.solution import Trip
+from truckdrone.routing.multitrip.problem import MultiTripProblem
+from truckdrone.routing.multitrip.solution import Trip
 
 
 @dataclass(frozen=True)

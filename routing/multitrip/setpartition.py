@@ -27,9 +27,9 @@ from dataclasses import dataclass
 import numpy as np
 from ortools.sat.python import cp_model
 
-from routing.multitrip.pool import TripPool
-from routing.multitrip.problem import MultiTripProblem
-from routing.multitrip.solution import Trip
+from truckdrone.routing.multitrip.pool import TripPool
+from truckdrone.routing.multitrip.problem import MultiTripProblem
+from truckdrone.routing.multitrip.solution import Trip
 
 TIME_SCALE = 1000.0
 """Model time units per second (1 ms)."""

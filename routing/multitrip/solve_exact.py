@@ -11,10 +11,10 @@ import time
 
 import numpy as np
 
-from routing.multitrip.pool import TripPool, enumerate_trips
-from routing.multitrip.problem import MultiTripProblem
-from routing.multitrip.setpartition import PoolSolution, solve_pool
-from routing.multitrip.trips import evaluate_trips
+from truckdrone.routing.multitrip.pool import TripPool, enumerate_trips
+from truckdrone.routing.multitrip.problem import MultiTripProblem
+from truckdrone.routing.multitrip.setpartition import PoolSolution, solve_pool
+from truckdrone.routing.multitrip.trips import evaluate_trips
 
 ENUMERATION_SHARE = 0.4
 """Largest share of the time limit spent enumerating trips."""

@@ -22,12 +22,12 @@ import time
 
 import numpy as np
 
-from routing.multitrip.checker import TripChecker
-from routing.multitrip.pool import TripPool, enumerate_trips
-from routing.multitrip.problem import MultiTripProblem
-from routing.multitrip.relaxed import relaxed_routes
-from routing.multitrip.schedule import Plan, PlannedTrip, objective_key, schedule
-from routing.multitrip.setpartition import solve_pool
+from truckdrone.routing.multitrip.checker import TripChecker
+from truckdrone.routing.multitrip.pool import TripPool, enumerate_trips
+from truckdrone.routing.multitrip.problem import MultiTripProblem
+from truckdrone.routing.multitrip.relaxed import relaxed_routes
+from truckdrone.routing.multitrip.schedule import Plan, PlannedTrip, objective_key, schedule
+from truckdrone.routing.multitrip.setpartition import solve_pool
 
 CANDIDATES_SCHEDULED = 6
 """Candidate moves per customer whose full plan is rebuilt."""

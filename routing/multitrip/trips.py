@@ -23,8 +23,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from energy.profile import FlightProfile, SegmentKind as K
-from routing.multitrip.problem import DroneClass, MultiTripProblem
+from truckdrone.energy.profile import FlightProfile, SegmentKind as K
+from truckdrone.routing.multitrip.problem import DroneClass, MultiTripProblem
 
 
 @dataclass(frozen=True)

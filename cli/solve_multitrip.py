@@ -11,12 +11,12 @@ import json
 import math
 from pathlib import Path
 
-from energy.errors import InputError
-from instances.cheng import read_cheng
-from instances.mfstsp import is_problem_folder
-from instances.mfstsp_multitrip import read_mfstsp_multitrip
-from instances.multitrip_json import read_multitrip_json
-from routing.multitrip import solve
+from truckdrone.energy.errors import InputError
+from truckdrone.instances.cheng import read_cheng
+from truckdrone.instances.mfstsp import is_problem_folder
+from truckdrone.instances.mfstsp_multitrip import read_mfstsp_multitrip
+from truckdrone.instances.multitrip_json import read_multitrip_json
+from truckdrone.routing.multitrip import solve
 
 FORMATS = ("auto", "json", "cheng", "mfstsp")
 

@@ -12,15 +12,16 @@ import argparse
 import importlib
 import sys
 
-from energy.errors import InputError
-from routing.cli.output import emit
+import truckdrone
+from truckdrone.energy.errors import InputError
+from truckdrone.cli.output import emit
 
 COMMAND_MODULES = [
-    "routing.cli.benchmark_cmd",
-    "routing.cli.energy_cmd",
-    "routing.cli.evaluate_cmd",
-    "routing.cli.solve_cmd",
-    "routing.cli.sustainability_cmd",
+    "truckdrone.cli.benchmark_cmd",
+    "truckdrone.cli.energy_cmd",
+    "truckdrone.cli.evaluate_cmd",
+    "truckdrone.cli.solve_cmd",
+    "truckdrone.cli.sustainability_cmd",
 ]
 
 
@@ -28,6 +29,7 @@ def build_parser() -> argparse.ArgumentParser:
     """The full argument parser with every sub-command."""
     parser = argparse.ArgumentParser(prog="truckdrone",
                                      description="Truck-and-drone delivery planning under a chosen drone energy model.")
+    parser.add_argument("--version", action="version", version=f"truckdrone {truckdrone.__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
     for name in COMMAND_MODULES:
         importlib.import_module(name).add_parser(sub)

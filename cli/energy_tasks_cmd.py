@@ -10,11 +10,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from energy.errors import InputError, SpecError
-from energy.lipo import LipoBattery, baek2018_pack
-from energy.specs import Battery
-from energy.tasks import TaskPlanner
-from instances.tasks_csv import read_tasks_csv
+from truckdrone.energy.errors import InputError, SpecError
+from truckdrone.energy.lipo import LipoBattery, baek2018_pack
+from truckdrone.energy.specs import Battery
+from truckdrone.energy.tasks import TaskPlanner
+from truckdrone.instances.tasks_csv import read_tasks_csv
 
 CELL_NOMINAL_V = 3.7
 """Nominal LiPo cell voltage [V], converting the preset's energy [J] to a capacity [Ah]."""
@@ -69,7 +69,7 @@ def _battery(args, preset_battery: Battery):
 
 
 def cmd_tasks(args):
-    from routing.cli.energy_cmd import build_model
+    from truckdrone.cli.energy_cmd import build_model
 
     model, p = build_model(args.model, args.drone)
     if model.kind == "limit":

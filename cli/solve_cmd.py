@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import sys
 
-from energy.errors import InputError
-from routing.cli.loading import FORMATS, load_problem
-from routing.report import summary
+from truckdrone.energy.errors import InputError
+from truckdrone.cli.loading import FORMATS, load_problem
+from truckdrone.routing.report import summary
 
 
 def add_parser(sub) -> None:
@@ -53,7 +53,7 @@ def _with_bound(problem, result, time_limit_s: float):
     """
     from dataclasses import replace
 
-    from routing.fstsp.bound import truck_work_bound
+    from truckdrone.routing.fstsp.bound import truck_work_bound
 
     b = truck_work_bound(problem, time_limit_s).bound_s
     bound = b if result.bound_s is None else max(b, result.bound_s)
@@ -69,7 +69,7 @@ def cmd_solve(args):
     if args.bound is not None and not args.bound > 0:
         raise InputError(f"--bound must be a positive time limit [s], got {args.bound}")
     if args.problem_kind == "multitrip":
-        from routing.cli.solve_multitrip import run
+        from truckdrone.cli.solve_multitrip import run
 
         if args.bound is not None:
             raise InputError("--bound applies to FSTSP / mFSTSP problems, not to --problem multitrip")
@@ -81,12 +81,12 @@ def cmd_solve(args):
         raise InputError(f"--problem fstsp has one drone; the problem has {len(problem.uavs)} (use --problem mfstsp)")
     progress = _progress(not args.quiet)
     if args.method == "exact":
-        from routing.fstsp.exact import solve_exact
+        from truckdrone.routing.fstsp.exact import solve_exact
 
         result = solve_exact(problem, time_limit_s=args.time_limit)
     else:
-        from routing.fstsp import solve
-        from routing.stop import MaxRuntime
+        from truckdrone.routing.fstsp import solve
+        from truckdrone.routing.stop import MaxRuntime
 
         result = solve(problem, stop=MaxRuntime(args.time_limit), seed=args.seed, progress=progress)
     if progress and sys.stderr.isatty():
@@ -112,7 +112,7 @@ def cmd_solve(args):
         "energy_model": problem.uavs[0].type.model.name,
         "iterations": result.statistics.iterations,
     }
-    from routing.report import sustainability_table
+    from truckdrone.routing.report import sustainability_table
 
     table = sustainability_table(problem, solution, ev)
     doc["sustainability"] = None if table is None else {
@@ -120,12 +120,12 @@ def cmd_solve(args):
                                                    "co2e_kg_per_delivery")}
         for row in table.index}
     if args.out:
-        from instances.json_format import write_solution_json
+        from truckdrone.instances.json_format import write_solution_json
 
         write_solution_json(args.out, problem, solution, ev)
         doc["out"] = args.out
     if args.write_mfstsp_solution:
-        from instances.mfstsp_solution import write_solution
+        from truckdrone.instances.mfstsp_solution import write_solution
 
         name = problem.uavs[0].type.name
         vehicle = int(name) if name.isdigit() else 101
@@ -134,13 +134,13 @@ def cmd_solve(args):
                        cutoff_s=args.time_limit)
         doc["mfstsp_solution"] = args.write_mfstsp_solution
     if args.plot:
-        from routing.plotting import plot_solution
+        from truckdrone.routing.plotting import plot_solution
 
         doc["plot"] = str(plot_solution(problem, solution, args.plot,
                                         title=f"{problem.name}: {result.objective_s:.1f} s"))
     if args.json:
         return doc
-    from routing.report import schedule_text
+    from truckdrone.routing.report import schedule_text
 
     lines = [f"{problem.name}: {result.status}, makespan {result.objective_s:.3f} s"
              + (f" (bound {result.bound_s:.3f} s)" if result.bound_s is not None else "")

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import dataclasses
 
-from energy import get_model, model_info, preset, preset_names
-from energy.errors import InputError, SpecError
-from energy.presets import _PRESETS
+from truckdrone.energy import get_model, model_info, preset, preset_names
+from truckdrone.energy.errors import InputError, SpecError
+from truckdrone.energy.presets import _PRESETS
 
 
 def add_parser(sub) -> None:
@@ -33,7 +33,7 @@ def add_parser(sub) -> None:
     q.set_defaults(func=cmd_epm)
 
     _add_plot(esub)
-    from routing.cli.energy_tasks_cmd import add_tasks_parser
+    from truckdrone.cli.energy_tasks_cmd import add_tasks_parser
     add_tasks_parser(esub)
 
 
@@ -124,7 +124,7 @@ def _add_plot(esub) -> None:
 
 
 def cmd_plot(args):
-    from energy.plotting import plot_epm_and_range
+    from truckdrone.energy.plotting import plot_epm_and_range
 
     names = [n.strip() for n in args.models.split(",") if n.strip()]
     p = preset(args.drone)

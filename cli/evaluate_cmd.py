@@ -4,9 +4,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from routing.cli.loading import FORMATS, load_problem, load_solution, solution_problem_options
-from routing.evaluate import evaluate
-from routing.report import schedule_text, summary
+from truckdrone.cli.loading import FORMATS, load_problem, load_solution, solution_problem_options
+from truckdrone.routing.evaluate import evaluate
+from truckdrone.routing.report import schedule_text, summary
 
 
 def _common(q) -> None:
@@ -37,7 +37,7 @@ def _problem_for(args, solution_path: Path):
     """The problem for one solution file; an mFSTSP tbl_solutions file names its vehicles and drones."""
     vehicles, drones = args.vehicles, args.drones
     if not Path(args.problem).exists():
-        from instances.errors import FormatError
+        from truckdrone.instances.errors import FormatError
 
         raise FormatError(args.problem, "no such problem file or folder")
     implied = solution_problem_options(solution_path)
@@ -73,7 +73,7 @@ def cmd_show(args):
     doc = {"solution": args.solution, **summary(problem, solution, ev),
            "schedule": ev.schedule.to_dataframe().to_dict(orient="records") if ev.schedule else []}
     if args.plot:
-        from routing.plotting import plot_solution
+        from truckdrone.routing.plotting import plot_solution
 
         doc["plot"] = str(plot_solution(problem, solution, args.plot))
     if args.json:

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import instances
-from energy.errors import InputError
+from truckdrone import instances
+from truckdrone.energy.errors import InputError
 
 FORMATS = ("auto", *instances.PROBLEM_FORMATS)
 
@@ -38,7 +38,7 @@ def load_problem(path, fmt: str = "auto", vehicles=None, drones=None, energy=Non
         raise InputError("--endurance-min and --rules apply to Murray & Chu folders only")
     problem = instances.read_problem(path, fmt, energy=energy)
     if drones is not None:
-        from instances.json_format import override_fleet
+        from truckdrone.instances.json_format import override_fleet
 
         problem = override_fleet(problem, n_drones=drones)
     return problem

@@ -13,16 +13,16 @@ from __future__ import annotations
 import importlib
 import inspect
 
-from energy.errors import InputError
+from truckdrone.energy.errors import InputError
 
 BENCHMARKS = {
-    "energy-atlas": "benchmarks.energy_atlas",
-    "model-routes": "benchmarks.model_routes",
-    "mfstsp-archive": "benchmarks.mfstsp_archive",
-    "exact": "benchmarks.exact",
-    "multitrip": "benchmarks.multitrip",
-    "sustainability": "benchmarks.sustainability",
-    "energy-checks": "benchmarks.energy_checks",
+    "energy-atlas": "truckdrone.benchmarks.energy_atlas",
+    "model-routes": "truckdrone.benchmarks.model_routes",
+    "mfstsp-archive": "truckdrone.benchmarks.mfstsp_archive",
+    "exact": "truckdrone.benchmarks.exact",
+    "multitrip": "truckdrone.benchmarks.multitrip",
+    "sustainability": "truckdrone.benchmarks.sustainability",
+    "energy-checks": "truckdrone.benchmarks.energy_checks",
 }
 """Benchmark name → module."""
 

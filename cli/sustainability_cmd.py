@@ -4,14 +4,14 @@ from __future__ import annotations
 
 import dataclasses
 
-from energy import preset
-from energy.errors import InputError
-from energy.sustainability import (DEFAULT_K_L, DIESEL_VAN_PHASE, FIGLIOZZI_FACTORS, FIGLIOZZI_FACTORS_AS_PRINTED,
+from truckdrone.energy import preset
+from truckdrone.energy.errors import InputError
+from truckdrone.energy.sustainability import (DEFAULT_K_L, DIESEL_VAN_PHASE, FIGLIOZZI_FACTORS, FIGLIOZZI_FACTORS_AS_PRINTED,
                                    GROUND_VEHICLES, TABLE9_RANGE_KM, TRICYCLE_PHASE, UAVS, CPFHAssumptions,
                                    Utilization, breakeven_customers, cost_per_flying_hour, ground_vehicle,
                                    kg_co2e_per_km, one_to_one, per_delivery, rho_n, route_distance_km,
                                    table9_utilization, uav, uav_from_energy_preset, uav_vehicle_phase)
-from routing.cli.energy_cmd import build_model, parse_params
+from truckdrone.cli.energy_cmd import build_model, parse_params
 
 
 def add_parser(sub) -> None:

@@ -1,0 +1,5 @@
+"""``python -m truckdrone``: the command line."""
+
+from truckdrone.cli.main import main
+
+raise SystemExit(main())
