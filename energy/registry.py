@@ -1,7 +1,10 @@
 """Energy models by name.
 
->>> from energy import get_model, preset
+>>> from truckdrone.energy import get_model, preset
 >>> model = get_model("r3", preset("zhang-small").drone)
+
+The built-in models (:data:`truckdrone.energy.models.builtin.BUILTIN_MODELS`) are registered
+when this module is imported; :func:`register` adds further ones.
 """
 
 from __future__ import annotations
@@ -10,6 +13,7 @@ from dataclasses import dataclass
 
 from truckdrone.energy.errors import UnknownNameError
 from truckdrone.energy.models.base import EnergyModel
+from truckdrone.energy.models.builtin import BUILTIN_MODELS
 
 _MODELS: dict[str, type[EnergyModel]] = {}
 
@@ -22,8 +26,8 @@ def register(cls: type[EnergyModel]) -> type[EnergyModel]:
     return cls
 
 
-def _load_builtin() -> None:
-    from truckdrone.energy.models import builtin  # noqa: F401  (registers every built-in model)
+for _cls in BUILTIN_MODELS:
+    register(_cls)
 
 
 @dataclass(frozen=True)
@@ -37,19 +41,16 @@ class ModelInfo:
 
 def model_names() -> list[str]:
     """Names of all registered models, sorted."""
-    _load_builtin()
     return sorted(_MODELS)
 
 
 def model_info() -> list[ModelInfo]:
     """Name, source and kind of every registered model."""
-    _load_builtin()
     return [ModelInfo(n, _MODELS[n].source, _MODELS[n].kind) for n in sorted(_MODELS)]
 
 
 def model_class(name: str) -> type[EnergyModel]:
     """The class registered as ``name``; :class:`UnknownNameError` if none."""
-    _load_builtin()
     try:
         return _MODELS[name]
     except KeyError:

@@ -1,6 +1,7 @@
-"""Registers every built-in energy model (imported by :mod:`energy.registry`)."""
+"""The built-in energy models, in the order :mod:`truckdrone.energy.registry` registers them."""
 
 from truckdrone.energy.models.baek import BaekArDrone
+from truckdrone.energy.models.base import EnergyModel
 from truckdrone.energy.models.dandrea import LiftToDrag
 from truckdrone.energy.models.dorling import DorlingLinear, RotorcraftHover
 from truckdrone.energy.models.fixed import FixedRange, FixedTime, Unlimited
@@ -9,7 +10,19 @@ from truckdrone.energy.models.liu import Liu
 from truckdrone.energy.models.murray_raj import MurrayRajLinear, MurrayRajNonlinear
 from truckdrone.energy.models.stolaroff import Stolaroff
 from truckdrone.energy.models.tseng import TsengRegression
-from truckdrone.energy.registry import register
 
-for _cls in (FixedRange, FixedTime, Unlimited, MurrayRajNonlinear, MurrayRajLinear, LiftToDrag, RotorcraftHover, DorlingLinear, TsengRegression, BaekArDrone, Stolaroff, Kirschstein, Liu):
-    register(_cls)
+BUILTIN_MODELS: tuple[type[EnergyModel], ...] = (
+    FixedRange,
+    FixedTime,
+    Unlimited,
+    MurrayRajNonlinear,
+    MurrayRajLinear,
+    LiftToDrag,
+    RotorcraftHover,
+    DorlingLinear,
+    TsengRegression,
+    BaekArDrone,
+    Stolaroff,
+    Kirschstein,
+    Liu,
+)
