@@ -2,7 +2,7 @@
 
 The tour (:func:`routing.fstsp.tsp.truck_tour`) is improved by taking each
 customer out and re-inserting it at its best timed place, truck or sortie
-(:func:`routing.fstsp.search.improve_each`), customers with the largest truck
+(:func:`improve_each`), customers with the largest truck
 detour first — the savings idea of Murray & Raj's Phase 1, with exact timing.
 """
 
@@ -11,11 +11,28 @@ from __future__ import annotations
 import random
 
 from truckdrone.routing.fstsp.data import Data
+from truckdrone.routing.fstsp.destroy import remove_feasible
 from truckdrone.routing.fstsp.insertion import Inserter
 from truckdrone.routing.fstsp.plan import Plan
-from truckdrone.routing.fstsp.search import improve_each
 from truckdrone.routing.fstsp.timing import Timing, compute
 from truckdrone.routing.fstsp.tsp import truck_tour
+
+
+def improve_each(data: Data, inserter: Inserter, plan: Plan, timing: Timing, passes: int = 1):
+    """Take each customer out in turn and re-insert it at its best place; repeat while it helps (``passes`` times)."""
+    for _ in range(passes):
+        improved = False
+        for j in [n for n in plan.route[1:-1]] + [s[2] for s in plan.sorties]:
+            partial, removed, t = remove_feasible(data, plan, [j])
+            if len(removed) > 3:
+                continue
+            for r in removed:
+                partial, t = inserter.insert(partial, t, r)
+            if t.makespan < timing.makespan - 1e-6:
+                plan, timing, improved = partial, t, True
+        if not improved:
+            break
+    return plan, timing
 
 
 def tsp_plan(data: Data, time_limit_s: float, solution_limit: int) -> tuple[Plan, Timing]:
@@ -65,7 +82,7 @@ def relaxed_plan(data: Data, inserter: Inserter, rng: random.Random, time_limit_
     The relaxation chooses the stops that minimise the truck's own work when
     drones never keep it waiting; its customers off the truck are inserted at
     their best timed places (on the truck where no sortie fits), then each
-    customer is moved once more (:func:`routing.fstsp.search.improve_each`).
+    customer is moved once more (:func:`improve_each`).
     ``deterministic``: ``time_limit_s`` is CP-SAT's deterministic time, so
     that the plan does not depend on the machine's speed.
     """

@@ -20,6 +20,7 @@ import time
 from dataclasses import dataclass, field
 
 from truckdrone.routing.fstsp import destroy
+from truckdrone.routing.fstsp.construct import reroute
 from truckdrone.routing.fstsp.data import Data
 from truckdrone.routing.fstsp.insertion import Inserter
 from truckdrone.routing.fstsp.plan import Plan
@@ -99,23 +100,6 @@ class SearchState:
     trace: list = field(default_factory=list)
 
 
-def improve_each(data: Data, inserter: Inserter, plan: Plan, timing: Timing, passes: int = 1):
-    """Take each customer out in turn and re-insert it at its best place; repeat while it helps (``passes`` times)."""
-    for _ in range(passes):
-        improved = False
-        for j in [n for n in plan.route[1:-1]] + [s[2] for s in plan.sorties]:
-            partial, removed, t = destroy.remove_feasible(data, plan, [j])
-            if len(removed) > 3:
-                continue
-            for r in removed:
-                partial, t = inserter.insert(partial, t, r)
-            if t.makespan < timing.makespan - 1e-6:
-                plan, timing, improved = partial, t, True
-        if not improved:
-            break
-    return plan, timing
-
-
 def _new_best(state: SearchState, plan: Plan, timing: Timing, started: float, progress) -> None:
     state.best, state.best_timing = plan, timing
     now = time.perf_counter() - started
@@ -138,7 +122,6 @@ def alns(data: Data, plan: Plan, timing: Timing, stop: StoppingCriterion, rng: r
     t0 = params.start_temperature * timing.makespan / max(n_cust, 1)
     seen = set()
     since_best = 0
-    from truckdrone.routing.fstsp.construct import reroute
 
     while not stop(state.best_timing.makespan):
         state.iterations += 1
