@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
-import dataclasses
-
-from truckdrone.energy import get_model, model_info, preset, preset_names
-from truckdrone.energy.errors import InputError, SpecError
+from truckdrone.cli.energy_tasks_cmd import add_tasks_parser
+from truckdrone.cli.model_args import build_model, parse_params
+from truckdrone.energy import model_info, preset, preset_names
+from truckdrone.energy.errors import SpecError
 from truckdrone.energy.presets import _PRESETS
 
 
@@ -33,38 +33,7 @@ def add_parser(sub) -> None:
     q.set_defaults(func=cmd_epm)
 
     _add_plot(esub)
-    from truckdrone.cli.energy_tasks_cmd import add_tasks_parser
     add_tasks_parser(esub)
-
-
-def parse_params(items: list[str]) -> dict:
-    """``["k=v", …]`` → ``{k: v}`` (numbers as float, other values as strings, e.g. ``fit=dji-m100``).
-
-    A malformed item is an :class:`InputError`.
-    """
-    params = {}
-    for item in items:
-        key, sep, value = item.partition("=")
-        if not sep or not key or not value:
-            raise InputError(f"--param {item!r}: expected KEY=VALUE")
-        try:
-            params[key] = float(value)
-        except ValueError:
-            params[key] = value
-    return params
-
-
-def build_model(model_name: str, preset_name: str, headwind=None, params=None):
-    """Model ``model_name`` for preset ``preset_name`` → (model, preset)."""
-    p = preset(preset_name)
-    env = p.environment
-    if headwind is not None:
-        env = dataclasses.replace(env, headwind_m_s=headwind)
-    try:
-        model = get_model(model_name, p.drone, env, **(params or {}))
-    except TypeError as exc:
-        raise InputError(f"model {model_name!r}: {exc}") from None
-    return model, p
 
 
 def cmd_models(args):

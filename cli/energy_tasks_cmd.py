@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from truckdrone.cli.model_args import build_model
 from truckdrone.energy.errors import InputError, SpecError
 from truckdrone.energy.lipo import LipoBattery, baek2018_pack
 from truckdrone.energy.specs import Battery
@@ -69,8 +70,6 @@ def _battery(args, preset_battery: Battery):
 
 
 def cmd_tasks(args):
-    from truckdrone.cli.energy_cmd import build_model
-
     model, p = build_model(args.model, args.drone)
     if model.kind == "limit":
         raise InputError(f"model {args.model!r} has no power curve; energy tasks needs one (e.g. baek)")

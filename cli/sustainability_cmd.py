@@ -11,7 +11,7 @@ from truckdrone.energy.sustainability import (DEFAULT_K_L, DIESEL_VAN_PHASE, FIG
                                    Utilization, breakeven_customers, cost_per_flying_hour, ground_vehicle,
                                    kg_co2e_per_km, one_to_one, per_delivery, rho_n, route_distance_km,
                                    table9_utilization, uav, uav_from_energy_preset, uav_vehicle_phase)
-from truckdrone.cli.energy_cmd import build_model, parse_params
+from truckdrone.cli.model_args import build_model, parse_params
 
 
 def add_parser(sub) -> None:
