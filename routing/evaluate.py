@@ -15,18 +15,27 @@ When a stop has no operation order, :func:`evaluate` searches for the best one
 from __future__ import annotations
 
 import math
+import re
+from dataclasses import replace
+
 import numpy as np
 
+from truckdrone.routing.multitrip.evaluate import evaluate as evaluate_trips
+from truckdrone.routing.multitrip.solution import MultiTripSolution
 from truckdrone.routing.problem import Problem
 from truckdrone.routing.solution import Evaluation, Operation, Schedule, Solution, Sortie, SortieTiming
+from truckdrone.routing.views import based_part, local_trips, truck_part
 from truckdrone.routing import sorties as sortie_energy
 
 TOL_S = 1e-5
 """Tolerance for time comparisons [s] (the archive prints 6 decimals)."""
 
 
-def check_structure(problem: Problem, solution: Solution) -> tuple[list[str], list[str]]:
+def check_structure(problem: Problem, solution: Solution, elsewhere: dict[int, int] | None = None) -> tuple[list[str], list[str]]:
     """Rule checks that need no times.
+
+    ``elsewhere`` counts the visits of based drones' trips to each customer,
+    which the coverage check adds to the truck's and the sorties'.
 
     Returns
     -------
@@ -58,6 +67,7 @@ def check_structure(problem: Problem, solution: Solution) -> tuple[list[str], li
     for n in inner:
         served[n] = served.get(n, 0) + 1
     per_drone: dict[int, list[Sortie]] = {}
+    trips: list[Sortie] = []
     for s in solution.sorties:
         label = f"sortie (drone {s.drone}, {s.launch}→{'→'.join(map(str, s.customers))}→{s.recovery})"
         if s.drone not in ids:
@@ -70,15 +80,22 @@ def check_structure(problem: Problem, solution: Solution) -> tuple[list[str], li
         if bad:
             fatal.append(f"{label}: node {bad[0]} does not exist (nodes are 0..{c1})")
             continue
-        if s.launch == c1:
+        round_trip = s.launch == s.recovery
+        if round_trip and not problem.rules.allow_return_to_launch:
+            fatal.append(f"{label}: returns to its launch node {s.launch}, which rules {problem.rules.name} "
+                         f"do not allow")
+        elif round_trip and s.launch in (0, c1) and not problem.rules.require_truck_at_depot:
+            fatal.append(f"{label}: a round trip from a depot needs the truck there (require_truck_at_depot)")
+        if s.launch == c1 and not round_trip:
             fatal.append(f"{label}: cannot launch at the end depot")
-        if s.recovery == 0:
+        if s.recovery == 0 and not round_trip:
             fatal.append(f"{label}: cannot be recovered at the start depot")
         if s.launch not in position:
             fatal.append(f"{label}: launch node {s.launch} is not on the truck route")
-        if s.recovery not in position:
+        if s.recovery not in position and not round_trip:
             fatal.append(f"{label}: recovery node {s.recovery} is not on the truck route")
-        if s.launch in position and s.recovery in position and position[s.launch] >= position[s.recovery]:
+        if s.launch in position and s.recovery in position and position[s.launch] >= position[s.recovery] \
+                and not round_trip:
             fatal.append(f"{label}: recovered at or before its launch along the route")
         dtype = problem.uav(s.drone).type
         for j in s.customers:
@@ -95,9 +112,9 @@ def check_structure(problem: Problem, solution: Solution) -> tuple[list[str], li
             other.append(f"{label}: parcels of {load:.4g} kg exceed the drone's capacity {dtype.capacity_kg:.4g} kg")
         if s.launch == 0 and s.recovery == c1 and not problem.rules.allow_depot_round_trip:
             other.append(f"{label}: a depot round trip is not allowed under rules {problem.rules.name}")
-        per_drone.setdefault(s.drone, []).append(s)
+        (trips if round_trip else per_drone.setdefault(s.drone, [])).append(s)
     for j in problem.customers:
-        k = served.get(j, 0)
+        k = served.get(j, 0) + (elsewhere or {}).get(j, 0)
         if k == 0:
             other.append(f"customer {j} is never served")
         elif k > 1:
@@ -115,7 +132,41 @@ def check_structure(problem: Problem, solution: Solution) -> tuple[list[str], li
             dup = {n for n in nodes if nodes.count(n) > 1}
             if dup:
                 fatal.append(f"drone {v}: {name} more than once at node {min(dup)}")
+    for t in trips:
+        for s in per_drone.get(t.drone, ()):
+            if position[s.launch] < position[t.launch] < position[s.recovery]:
+                fatal.append(f"drone {t.drone}: round trip from node {t.launch} while it is on the sortie "
+                             f"launched at {s.launch} and recovered at {s.recovery}")
     return fatal, other
+
+
+def round_trips(solution: Solution) -> dict[int, dict[int, list[Sortie]]]:
+    """Sorties recovered where they were launched: node -> drone -> sorties, in the solution's order."""
+    out: dict[int, dict[int, list[Sortie]]] = {}
+    for s in solution.sorties:
+        if s.launch == s.recovery:
+            out.setdefault(s.launch, {}).setdefault(s.drone, []).append(s)
+    return out
+
+
+def round_trip_s(problem: Problem, s: Sortie, flight_s: float) -> tuple[float, float, float]:
+    """Take-off, touchdown and end of a round trip ``s`` from its start at the stop [s after the start].
+
+    The launch takes s_L; the drone takes off at its end (or start, see
+    :class:`Rules`), flies ``flight_s`` and is recovered, in s_R, once it is
+    back and the launch is over.
+    """
+    dtype = problem.uav(s.drone).type
+    launch = problem.launch_time_s(dtype, s.launch)
+    takeoff = launch if problem.rules.drone_departs_at == "launch_end" else 0.0
+    touchdown = takeoff + flight_s
+    return takeoff, touchdown, max(touchdown, launch) + float(dtype.recovery_time_s)
+
+
+def round_trip_blocks(problem: Problem, solution: Solution, flight: dict) -> dict[int, dict[int, float]]:
+    """Duration of all round trips of each drone at each stop, back to back: node -> drone -> [s]."""
+    return {node: {v: sum(round_trip_s(problem, s, flight[s])[2] for s in lst) for v, lst in by_drone.items()}
+            for node, by_drone in round_trips(solution).items()}
 
 
 def required_operations(problem: Problem, solution: Solution) -> dict[int, list[str]]:
@@ -123,6 +174,8 @@ def required_operations(problem: Problem, solution: Solution) -> dict[int, list[
     c1 = problem.end_depot
     ops: dict[int, list[str]] = {n: [] for n in solution.truck_route}
     for s in solution.sorties:
+        if s.launch == s.recovery:
+            continue
         ops[s.recovery].append(f"R{s.drone}")
         ops[s.launch].append(f"L{s.drone}")
     for n in solution.truck_route:
@@ -156,8 +209,9 @@ def _prepare(problem: Problem, solution: Solution) -> tuple[dict, dict, dict]:
         for s, e, f in zip(lst, ends, flights):
             end[s], flight[s] = float(e), float(f)
     for s in solution.sorties:
-        by_op[(s.launch, f"L{s.drone}")] = s
-        by_op[(s.recovery, f"R{s.drone}")] = s
+        if s.launch != s.recovery:
+            by_op[(s.launch, f"L{s.drone}")] = s
+            by_op[(s.recovery, f"R{s.drone}")] = s
     return end, flight, by_op
 
 
@@ -191,12 +245,18 @@ def least_schedule(problem: Problem, solution: Solution, orders: dict[int, tuple
         dtype = problem.uav(int(op[1:])).type
         return problem.launch_time_s(dtype, node) if kind == "L" else float(dtype.recovery_time_s)
 
+    blocks = round_trip_blocks(problem, solution, flight)
     for p, node in enumerate(route):
         a = ("a", p)
         order_vars.append(a)
         if p > 0:
             edge(("h", p - 1), a, float(tau[route[p - 1], node]))
         ops = orders[node]
+        block = blocks.get(node, {})
+        for v in block:  # round trips of drone v at this stop start ("w", node, v) after its recovery here
+            if f"R{v}" not in ops:
+                order_vars.append(("w", node, v))
+                edge(a, ("w", node, v), 0.0)
         truck_free = not (node == 0 and not rules.require_truck_at_depot)
         prev_driver = None
         prev_handling = None
@@ -228,6 +288,14 @@ def least_schedule(problem: Problem, solution: Solution, orders: dict[int, tuple
                 prev_driver = var
             elif kind != "S":
                 prev_handling = var
+            if kind != "S" and int(op[1:]) in block:
+                w = ("w", node, int(op[1:]))
+                if kind == "R":
+                    order_vars.append(w)
+                    edge(a, w, 0.0)
+                    edge(var, w, duration(node, op))
+                else:
+                    edge(w, var, block[int(op[1:])])
             if kind == "R":
                 s = by_op[(node, op)]
                 takeoff_src = ("s", s.launch, f"L{s.drone}")
@@ -246,6 +314,8 @@ def least_schedule(problem: Problem, solution: Solution, orders: dict[int, tuple
                 if node == 0 and op[0] == "L" and not rules.depot_launch_holds_truck:
                     continue
                 edge(("s", node, op), h, duration(node, op))
+            for v, d in block.items():
+                edge(("w", node, v), h, d)
     times = {v: 0.0 for v in order_vars}
     for _ in range(len(backward) + 2):
         for v in order_vars:
@@ -274,7 +344,13 @@ def _makespan(problem: Problem, solution: Solution, times, orders) -> float:
 
 
 def evaluate(problem: Problem, solution: Solution, beam_width: int = 64) -> Evaluation:
-    """Least schedule of ``solution`` and every rule check.
+    """Least schedule of ``solution`` and every rule check, for any fleet.
+
+    The truck and its carried drones get their least schedule
+    (:func:`evaluate_truck`); every trip of a based drone is re-flown by the
+    multi-trip evaluator (:func:`truckdrone.routing.multitrip.evaluate.evaluate`);
+    every customer must be served exactly once by one of them.  The makespan
+    is when the last vehicle is back.
 
     Parameters
     ----------
@@ -289,9 +365,59 @@ def evaluate(problem: Problem, solution: Solution, beam_width: int = 64) -> Eval
     -------
     Evaluation
     """
+    if not problem.based and not solution.trips:
+        return evaluate_truck(problem, solution, beam_width)
+    violations: list[str] = []
+    based = {u.id for u in problem.based}
+    trips = [t for t in solution.trips if t.drone in based]
+    for t in solution.trips:
+        if t.drone not in based:
+            violations.append(f"trip {list(t.customers)}: no based drone {t.drone} (based drones are {sorted(based)})")
+    visits: dict[int, int] = {}
+    for t in trips:
+        for c in t.customers:
+            visits[c] = visits.get(c, 0) + 1
+    reports: tuple = ()
+    trips_end = 0.0
+    if problem.based:
+        part = based_part(problem)
+        known = set(range(1, problem.n_customers + 1))
+        bad = [t for t in trips if not t.customers or any(c not in known for c in t.customers)]
+        for t in bad:
+            violations.append(f"drone {t.drone}: trip {list(t.customers)} names no customer or a node that is not one")
+        good = [t for t in trips if t not in bad]
+        elsewhere = frozenset(known - set(visits)) if problem.has_truck else frozenset()
+        mt = evaluate_trips(part.problem, MultiTripSolution(local_trips(part, good)), elsewhere)
+        violations.extend(_relabel(mt.violations, part.drone_ids))
+        reports = tuple(replace(r, drone=part.drone_ids[r.drone]) for r in mt.trips)
+        trips_end = mt.makespan_s
+    if problem.has_truck:
+        truck = evaluate_truck(truck_part(problem).problem, solution, beam_width, elsewhere=visits)
+        violations = list(truck.violations) + violations
+        makespan = max(truck.makespan_s, trips_end)
+        return Evaluation(makespan, not violations, tuple(violations), truck.schedule, truck.operation_order, reports)
+    if solution.truck_route or solution.sorties:
+        violations.insert(0, "the problem has no truck: the plan may hold trips only")
+    schedule = Schedule({}, {}, (), (), trips_end)
+    return Evaluation(trips_end, not violations, tuple(violations), schedule, {}, reports)
+
+
+def _relabel(messages, drone_ids) -> list[str]:
+    """Messages of the multi-trip evaluator with its drone numbers 0..K-1 replaced by the problem's ids."""
+    def swap(m):
+        return f"drone {drone_ids[int(m.group(1))]}"
+    return [re.sub(r"drone (\d+)", swap, msg) for msg in messages]
+
+
+def evaluate_truck(problem: Problem, solution: Solution, beam_width: int = 64,
+                   elsewhere: dict[int, int] | None = None) -> Evaluation:
+    """Least schedule and rule checks of the truck and its carried drones.
+
+    ``elsewhere`` counts the customers' visits by based drones (see :func:`check_structure`).
+    """
     from truckdrone.routing.operation_order import best_orders
 
-    fatal, other = check_structure(problem, solution)
+    fatal, other = check_structure(problem, solution, elsewhere)
     if fatal:
         return Evaluation(math.inf, False, tuple(fatal + other), None, {})
     required = required_operations(problem, solution)
@@ -347,12 +473,24 @@ def _build_schedule(problem, solution, orders, times, end, flight):
             ops.append(Operation(node, op, start, start + dur))
     op_end = {(o.node, o.op): o.end_s for o in ops}
     op_start = {(o.node, o.op): o.start_s for o in ops}
+    trip_times = {}  # round trip -> (start, take-off, touchdown, end) [s]
+    for node, by_drone in round_trips(solution).items():
+        for v, lst in by_drone.items():
+            start = times[("w", node, v)]
+            for s in lst:
+                takeoff, touchdown, done = (start + t for t in round_trip_s(problem, s, flight[s]))
+                trip_times[s] = (start, takeoff, touchdown, done)
+                ops.append(Operation(node, f"W{v}", start, done))
+                start = done
     timings = []
     for s in solution.sorties:
         dtype = problem.uav(s.drone).type
         l_key = (s.launch, f"L{s.drone}")
-        takeoff = op_end[l_key] if rules.drone_departs_at == "launch_end" else op_start[l_key]
-        touchdown = op_start[(s.recovery, f"R{s.drone}")]
+        if s in trip_times:
+            takeoff, touchdown = trip_times[s][1:3]
+        else:
+            takeoff = op_end[l_key] if rules.drone_departs_at == "launch_end" else op_start[l_key]
+            touchdown = op_start[(s.recovery, f"R{s.drone}")]
         arrivals, departures = [], []
         t = takeoff
         stops = s.stops
@@ -367,6 +505,8 @@ def _build_schedule(problem, solution, orders, times, end, flight):
             used = touchdown - takeoff
         elif rules.endurance_window == "flight_plus_recovery":
             used = flight[s] + dtype.recovery_time_s
+        elif s in trip_times:
+            used = trip_times[s][3] - trip_times[s][0]
         elif s.launch != 0:
             used = op_end[(s.recovery, f"R{s.drone}")] - op_start[l_key]
         else:

@@ -1,4 +1,11 @@
-"""Truck-and-drone problems: one truck, k drones launched and recovered along its tour.
+"""Truck-and-drone problems: one model for every fleet the package plans.
+
+A :class:`Problem` has a depot, customers, at most one truck and drones of
+one or more :class:`DroneType`. A drone type is either *carried* by the truck
+(launched and recovered along its tour: FSTSP, mFSTSP, TSP-D) or *based* at
+the depot (several trips, several parcels per trip: the multi-trip drone
+routing problem). Both together, with a truck, are the parallel drone
+scheduling TSP (PDSTSP, Murray & Chu 2015) and its generalisations.
 
 Node numbering follows Murray & Chu (2015) and Murray & Raj (2020): ``0`` is
 the depot the truck leaves, ``1..c`` are the customers and ``c + 1`` is a copy
@@ -9,6 +16,7 @@ distances in m.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field, replace
 from functools import cached_property
 from typing import Literal
@@ -20,6 +28,15 @@ from truckdrone.energy.errors import InputError, SpecError
 from truckdrone.energy.models.base import EnergyModel
 
 EnduranceWindow = Literal["takeoff_to_touchdown", "flight_plus_recovery", "launch_to_recovery_end"]
+
+DroneMode = Literal["carried", "based"]
+"""How a drone type works: launched and recovered by the truck, or flying trips from the depot."""
+
+ServiceMode = Literal["ground", "hover"]
+
+OBJECTIVES = ("makespan", "energy", "flight_time", "drones")
+"""Objective names: when the last vehicle is back [s], total drone energy [J], total drone
+take-off-to-touchdown time [s], number of based drones used."""
 
 
 @dataclass(frozen=True)
@@ -68,6 +85,13 @@ class Rules:
         Whether the truck waits at the start depot until its launches end.
         When False (Ponza's rules) a depot launch still takes its launch time
         before the drone leaves, but the truck leaves at time 0.
+    allow_return_to_launch : bool
+        Whether a sortie may be recovered at the stop it was launched from
+        while the truck waits there (the TSP-D of Agatz et al. 2018).  Such a
+        *round trip* is one block at the stop: launch, flight, recovery; it
+        follows the drone's recovery there and precedes its next launch there,
+        and the truck leaves after it.  Its own launch and recovery are not
+        serialised with the other operations at the stop.
     """
 
     name: str = "mfstsp"
@@ -79,6 +103,7 @@ class Rules:
     allow_depot_round_trip: bool = True
     relaunch_overlaps_launch: bool = False
     depot_launch_holds_truck: bool = True
+    allow_return_to_launch: bool = False
 
     @classmethod
     def murray_chu(cls, reading: str = "mc") -> "Rules":
@@ -97,6 +122,18 @@ class Rules:
             return cls(name="murray-chu-po", endurance_window="launch_to_recovery_end",
                        depot_launch_holds_truck=False)
         raise InputError(f"rules: unknown reading {reading!r} of Murray & Chu's rules; use mc, fm or po")
+
+    @classmethod
+    def tspd(cls) -> "Rules":
+        """The TSP with drone of Agatz, Bouman & Schmidt (2018).
+
+        The objective is the completion time; launch, recovery and service take
+        the times of the drone type and problem (zero in their instances); a
+        drone may be launched and recovered at the depot and may return to the
+        stop it left while the truck waits (``allow_return_to_launch``).
+        """
+        return cls(name="tspd", depot_launch_time_s=None, allow_depot_round_trip=True,
+                   allow_return_to_launch=True)
 
 
 @dataclass(frozen=True, eq=False)
@@ -122,6 +159,18 @@ class DroneType:
         Per leg i → j: take-off (climb and yaw), cruise and landing times [s].
     distance_m : ndarray, shape (n, n)
         Horizontal length of each leg [m].
+    mode : {"carried", "based"}
+        ``"carried"``: launched and recovered by the truck along its tour (one
+        sortie at a time); ``"based"``: flies trips from the depot 0 and back,
+        one after another, with ``turnaround_s`` between them.
+    max_parcels : int
+        Most parcels on one trip (based drones).
+    turnaround_s : float
+        Time on the ground at the depot between two trips (battery swap) [s] (based drones).
+    service_mode : {"ground", "hover"}
+        At a customer a based drone lands and waits with motors off
+        (``"ground"``) or hovers with the parcel on board for the service time
+        (``"hover"``).
     """
 
     name: str
@@ -135,12 +184,22 @@ class DroneType:
     cruise_s: np.ndarray
     landing_s: np.ndarray
     distance_m: np.ndarray
+    mode: DroneMode = "carried"
+    max_parcels: int = 1_000_000
+    turnaround_s: float = 0.0
+    service_mode: ServiceMode = "ground"
 
     def __post_init__(self):
-        for name in ("capacity_kg", "launch_time_s", "recovery_time_s", "service_time_s"):
+        for name in ("capacity_kg", "launch_time_s", "recovery_time_s", "service_time_s", "turnaround_s"):
             value = getattr(self, name)
             if not (isinstance(value, (int, float, np.floating)) and value >= 0):
                 raise SpecError(name, f"must be a non-negative number, got {value!r}")
+        if self.mode not in ("carried", "based"):
+            raise SpecError("mode", f"must be 'carried' or 'based', got {self.mode!r}")
+        if self.service_mode not in ("ground", "hover"):
+            raise SpecError("service_mode", f"must be 'ground' or 'hover', got {self.service_mode!r}")
+        if isinstance(self.max_parcels, bool) or not isinstance(self.max_parcels, (int, np.integer)) or self.max_parcels < 1:
+            raise SpecError("max_parcels", f"must be a positive integer, got {self.max_parcels!r}")
         shape = np.shape(self.cruise_s)
         for name in ("takeoff_s", "cruise_s", "landing_s", "distance_m"):
             arr = getattr(self, name)
@@ -165,14 +224,20 @@ class Uav:
 
 @dataclass(frozen=True, eq=False)
 class Problem:
-    """One truck and its drones; every customer is served once by the truck or by a sortie.
+    """A depot, customers, at most one truck and drones; every customer is served once.
+
+    A customer is served by the truck, by a sortie of a carried drone or on a
+    trip of a based drone.  Without a truck (``truck_time_s`` None) every drone
+    must be based; without based drones the problem is an FSTSP / mFSTSP /
+    TSP-D, without carried drones and with a truck a PDSTSP.
 
     Parameters
     ----------
     name : str
         Instance name.
-    truck_time_s : ndarray, shape (c + 2, c + 2)
-        Directed truck travel times τ(i, j) [s]; row/column c + 1 repeat the depot's.
+    truck_time_s : ndarray, shape (c + 2, c + 2), or None
+        Directed truck travel times τ(i, j) [s]; row/column c + 1 repeat the
+        depot's.  None: there is no truck.
     parcel_kg : ndarray, shape (c + 2,)
         Parcel mass of each customer [kg] (0 at the depots).
     truck_service_s : ndarray, shape (c + 2,)
@@ -180,18 +245,31 @@ class Problem:
     drone_eligible : ndarray of bool, shape (c + 2,)
         Customers a drone may serve at all (before capacity and energy checks).
     uavs : tuple of Uav
-        The drones.
+        The drones, carried and based (their type's ``mode`` says which).
     rules : Rules
-        Timing rules.
+        Timing rules of the truck and its carried drones.
     coordinates : ndarray, shape (c + 2, 2), optional
         Node coordinates (for plots): (lat, lon) in degrees or (x, y) in m.
     coordinate_system : {"latlon", "xy"}
     truck_distance_m : ndarray, shape (c + 2, c + 2), optional
         Road distance of each truck leg [m] (for energy and emission reports).
+    drone_service_s : ndarray, shape (c + 2,), optional
+        Service time of a based drone at each customer [s]; None: its type's
+        ``service_time_s``.
+    ready_s, due_s : ndarray, shape (c + 2,), optional
+        Time window of each customer for based drones: the service starts in
+        [ready, due] [s]; an early drone waits on the ground.  Default: none.
+    horizon_s : float
+        Every based drone's trips end by this time [s] (default: none).
+    objective : tuple of str
+        Lexicographic objective, names from :data:`OBJECTIVES`; problems with a
+        truck support ``("makespan",)`` only.
+    node_ids : tuple of int, optional
+        Customer labels of the source file (default ``0..c+1``).
     """
 
     name: str
-    truck_time_s: np.ndarray
+    truck_time_s: np.ndarray | None
     parcel_kg: np.ndarray
     truck_service_s: np.ndarray
     drone_eligible: np.ndarray
@@ -200,36 +278,114 @@ class Problem:
     coordinates: np.ndarray | None = None
     coordinate_system: str = "xy"
     truck_distance_m: np.ndarray | None = None
+    drone_service_s: np.ndarray | None = None
+    ready_s: np.ndarray | None = None
+    due_s: np.ndarray | None = None
+    horizon_s: float = math.inf
+    objective: tuple[str, ...] = ("makespan",)
+    node_ids: tuple[int, ...] | None = None
 
     def __post_init__(self):
-        n = np.shape(self.truck_time_s)
-        if len(n) != 2 or n[0] != n[1] or n[0] < 3:
-            raise SpecError("truck_time_s", f"must be a square matrix over depot, customers and end depot, got shape {n}")
-        size = n[0]
+        size = int(np.size(self.parcel_kg))
+        if np.ndim(self.parcel_kg) != 1 or size < 3:
+            raise SpecError("parcel_kg", f"must have one entry per node: depot, customers and end depot, got shape "
+                                         f"{np.shape(self.parcel_kg)}")
+        n = (size, size)
+        if self.truck_time_s is not None:
+            if np.shape(self.truck_time_s) != n:
+                raise SpecError("truck_time_s", f"must be a square matrix over depot, customers and end depot {n}, "
+                                                f"got shape {np.shape(self.truck_time_s)}")
+            if np.any(~np.isfinite(self.truck_time_s)) or np.any(self.truck_time_s < 0):
+                raise SpecError("truck_time_s", "must hold finite non-negative times")
         for name in ("parcel_kg", "truck_service_s", "drone_eligible"):
             if np.shape(getattr(self, name)) != (size,):
                 raise SpecError(name, f"must have one entry per node ({size}), got shape {np.shape(getattr(self, name))}")
-        if np.any(~np.isfinite(self.truck_time_s)) or np.any(self.truck_time_s < 0):
-            raise SpecError("truck_time_s", "must hold finite non-negative times")
+        if np.any(~np.isfinite(self.parcel_kg)):
+            bad = int(np.flatnonzero(~np.isfinite(self.parcel_kg))[0])
+            raise SpecError("parcel_kg", f"node {bad} has a parcel mass that is not finite: {self.parcel_kg[bad]} kg")
         if np.any(self.parcel_kg < 0):
             bad = int(np.flatnonzero(self.parcel_kg < 0)[0])
             raise SpecError("parcel_kg", f"node {bad} has a negative parcel mass {self.parcel_kg[bad]} kg")
-        if np.any(self.truck_service_s < 0):
-            raise SpecError("truck_service_s", "must be non-negative")
+        if np.any(~np.isfinite(self.truck_service_s)) or np.any(self.truck_service_s < 0):
+            raise SpecError("truck_service_s", "must hold finite non-negative times")
         if self.truck_distance_m is not None and np.shape(self.truck_distance_m) != n:
             raise SpecError("truck_distance_m", f"must have the shape of truck_time_s {n}, got {np.shape(self.truck_distance_m)}")
         ids = [u.id for u in self.uavs]
         if len(set(ids)) != len(ids):
             raise SpecError("uavs", f"drone ids must be unique, got {ids}")
         for u in self.uavs:
-            if u.type.cruise_s.shape != (size, size):
-                raise SpecError("uavs", f"drone {u.id}: travel data of shape {u.type.cruise_s.shape}, expected {(size, size)}")
+            if u.type.cruise_s.shape != n:
+                raise SpecError("uavs", f"drone {u.id}: travel data of shape {u.type.cruise_s.shape}, expected {n}")
+        if self.truck_time_s is None and any(u.type.mode == "carried" for u in self.uavs):
+            raise SpecError("uavs", "carried drones need a truck (truck_time_s is None)")
+        vectors = {"drone_service_s": 0.0, "ready_s": 0.0, "due_s": math.inf}
+        for name, default in vectors.items():
+            value = getattr(self, name)
+            if value is None:
+                continue
+            arr = np.asarray(value, dtype=float).copy()
+            if arr.shape != (size,):
+                raise SpecError(name, f"must have one entry per node ({size}), got shape {arr.shape}")
+            if np.any(np.isnan(arr)) or np.any(arr < 0) or (name != "due_s" and not np.all(np.isfinite(arr))):
+                raise SpecError(name, "must hold " + ("non-negative numbers" if name == "due_s" else "finite non-negative times"))
+            arr[[0, size - 1]] = default
+            object.__setattr__(self, name, arr)
+        if self.ready_s is not None and self.due_s is not None:
+            bad = np.flatnonzero(self.ready_s > self.due_s)
+            if bad.size:
+                raise SpecError(f"due_s[{int(bad[0])}]", f"due {self.due_s[bad[0]]} s is before ready {self.ready_s[bad[0]]} s")
+        if isinstance(self.horizon_s, bool) or not isinstance(self.horizon_s, (int, float, np.number)) \
+                or not self.horizon_s > 0:
+            raise SpecError("horizon_s", f"must be positive, got {self.horizon_s!r}")
+        obj = (self.objective,) if isinstance(self.objective, str) else tuple(self.objective)
+        unknown = [o for o in obj if o not in OBJECTIVES]
+        if not obj or unknown or len(set(obj)) != len(obj):
+            raise SpecError("objective", f"must be distinct names from {', '.join(OBJECTIVES)}, got {obj}")
+        if obj != ("makespan",) and self.truck_time_s is not None:
+            raise SpecError("objective", f"problems with a truck are planned for makespan only, got {obj}")
+        object.__setattr__(self, "objective", obj)
+        node_ids = tuple(range(size)) if self.node_ids is None else tuple(int(i) for i in self.node_ids)
+        if len(node_ids) != size:
+            raise SpecError("node_ids", f"must have {size} entries, got {len(node_ids)}")
+        object.__setattr__(self, "node_ids", node_ids)
+
+    # --- fleet ---------------------------------------------------------------------------------------
+    @property
+    def has_truck(self) -> bool:
+        """Whether the problem has a truck."""
+        return self.truck_time_s is not None
+
+    @property
+    def carried(self) -> tuple[Uav, ...]:
+        """Drones launched and recovered by the truck."""
+        return tuple(u for u in self.uavs if u.type.mode == "carried")
+
+    @property
+    def based(self) -> tuple[Uav, ...]:
+        """Drones that fly trips from the depot."""
+        return tuple(u for u in self.uavs if u.type.mode == "based")
+
+    @property
+    def kind(self) -> str:
+        """``"tsp"``, ``"fstsp"`` (one carried drone), ``"mfstsp"``, ``"multitrip"`` (no truck) or ``"pdstsp"``."""
+        if not self.has_truck:
+            return "multitrip"
+        if self.based:
+            return "pdstsp"
+        return {0: "tsp", 1: "fstsp"}.get(len(self.carried), "mfstsp")
+
+    @property
+    def has_time_windows(self) -> bool:
+        """Whether any customer has a window narrower than [0, ∞) or the horizon is finite."""
+        ready = self.ready_s is not None and bool(np.any(self.ready_s > 0))
+        due = self.due_s is not None and bool(np.any(np.isfinite(self.due_s[1:-1])))
+        return ready or due or math.isfinite(self.horizon_s)
 
     # --- nodes ---------------------------------------------------------------------------------------
     @property
     def n_customers(self) -> int:
         """Number of customers c."""
-        return self.truck_time_s.shape[0] - 2
+        return self.parcel_kg.shape[0] - 2
 
     @property
     def depot(self) -> int:
@@ -239,7 +395,7 @@ class Problem:
     @property
     def end_depot(self) -> int:
         """The end depot, c + 1."""
-        return self.truck_time_s.shape[0] - 1
+        return self.parcel_kg.shape[0] - 1
 
     @property
     def customers(self) -> range:

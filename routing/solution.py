@@ -4,6 +4,9 @@ A :class:`Solution` holds only decisions: the truck route, the sorties and,
 optionally, the order of the operations at each truck stop.  Operations are
 written ``"S"`` (the truck serves the stop's customer), ``"L<v>"`` (launch of
 drone v) and ``"R<v>"`` (recovery of drone v), e.g. ``("R2", "S", "L2")``.
+A sortie recovered at its launch stop (a round trip, see
+:class:`routing.problem.Rules`) has no place in those orders; a schedule
+lists it as one operation ``"W<v>"``.
 """
 
 from __future__ import annotations
@@ -43,41 +46,86 @@ def op_drone(op: str) -> int | None:
 
 
 @dataclass(frozen=True)
+class Trip:
+    """One trip: drone ``drone`` leaves the depot at ``start_s`` and serves ``customers`` in order.
+
+    Attributes
+    ----------
+    drone : int
+        Drone id (in a multi-trip solver's own view: number 0..K-1, classes in fleet order).
+    customers : tuple of int
+        Customers in visiting order.
+    start_s : float
+        Take-off time at the depot [s].
+    """
+
+    drone: int
+    customers: tuple[int, ...]
+    start_s: float
+
+
+@dataclass(frozen=True)
+class TripReport:
+    """What the evaluator found for one trip."""
+
+    drone: int
+    customers: tuple[int, ...]
+    start_s: float
+    end_s: float
+    energy_j: float
+    payload_kg: float
+    flight_s: float
+    energy_ok: bool
+
+
+@dataclass(frozen=True)
 class Solution:
-    """Decisions of a truck-and-drone plan.
+    """Decisions of a plan: the truck route, the carried drones' sorties, the based drones' trips.
 
     Parameters
     ----------
     truck_route : tuple of int
-        Nodes the truck visits, from the depot 0 to the end depot c + 1.
+        Nodes the truck visits, from the depot 0 to the end depot c + 1;
+        empty when the problem has no truck.
     sorties : tuple of Sortie
+        Flights of carried drones.
     operation_order : mapping of int to tuple of str, optional
         For some or all stops, the order of their operations; a stop without
         one gets the best order the evaluator finds.
+    trips : tuple of Trip
+        Flights of based drones from the depot.
     """
 
-    truck_route: tuple[int, ...]
+    truck_route: tuple[int, ...] = ()
     sorties: tuple[Sortie, ...] = ()
     operation_order: Mapping[int, tuple[str, ...]] = field(default_factory=dict)
+    trips: tuple[Trip, ...] = ()
 
     def __post_init__(self):
         object.__setattr__(self, "truck_route", tuple(int(n) for n in self.truck_route))
         object.__setattr__(self, "sorties", tuple(self.sorties))
+        object.__setattr__(self, "trips", tuple(Trip(int(t.drone), tuple(int(c) for c in t.customers), float(t.start_s))
+                                                for t in self.trips))
         object.__setattr__(self, "operation_order",
                            {int(k): tuple(v) for k, v in dict(self.operation_order).items()})
 
     @property
     def drone_customers(self) -> list[int]:
-        """Customers served by drones."""
+        """Customers served by carried drones."""
         return [c for s in self.sorties for c in s.customers]
+
+    @property
+    def trip_customers(self) -> list[int]:
+        """Customers served by based drones."""
+        return [c for t in self.trips for c in t.customers]
 
     def truck_customers(self, end_depot: int) -> list[int]:
         """Customers served by the truck (route without the depots)."""
         return [n for n in self.truck_route if n not in (0, end_depot)]
 
     def without_order(self) -> "Solution":
-        """The same route and sorties, every operation order left to the evaluator."""
-        return Solution(self.truck_route, self.sorties)
+        """The same route, sorties and trips, every operation order left to the evaluator."""
+        return Solution(self.truck_route, self.sorties, trips=self.trips)
 
 
 @dataclass(frozen=True)
@@ -144,7 +192,8 @@ class Schedule:
         for a, b in zip(nodes, nodes[1:]):
             rows.append(("truck", "travel", a, b, self.departure_s[a], self.arrival_s[b]))
         for o in self.operations:
-            label = {"S": "serve", "L": f"launch drone {o.op[1:]}", "R": f"recover drone {o.op[1:]}"}[o.op[0]]
+            label = {"S": "serve", "L": f"launch drone {o.op[1:]}", "R": f"recover drone {o.op[1:]}",
+                     "W": f"round trip of drone {o.op[1:]}"}[o.op[0]]
             rows.append(("truck", label, o.node, o.node, o.start_s, o.end_s))
         for t in self.sorties:
             s = t.sortie
@@ -176,9 +225,12 @@ class Evaluation:
     violations : tuple of str
         Human-readable descriptions, empty when feasible.
     schedule : Schedule or None
-        The least schedule (None when the decisions admit none).
+        The least schedule of the truck and its carried drones (None when the
+        decisions admit none; empty when there is no truck).
     operation_order : dict
         The order of operations used at every stop.
+    trips : tuple of TripReport
+        Every based drone's trip: times, energy, payload.
     """
 
     makespan_s: float
@@ -186,6 +238,54 @@ class Evaluation:
     violations: tuple[str, ...]
     schedule: Schedule | None
     operation_order: Mapping[int, tuple[str, ...]]
+    trips: tuple[TripReport, ...] = ()
+
+    @property
+    def energy_j(self) -> float:
+        """Energy of every sortie and trip [J] (NaN when a limit model gives none)."""
+        values = self.sortie_energy_j + [t.energy_j for t in self.trips]
+        return float(sum(values)) if values else 0.0
+
+    @property
+    def flight_time_s(self) -> float:
+        """Take-off-to-touchdown time of every sortie and trip [s] (ground waiting excluded)."""
+        sorties = [t.touchdown_s - t.takeoff_s for t in self.schedule.sorties] if self.schedule else []
+        return float(sum(sorties) + sum(t.flight_s for t in self.trips))
+
+    @property
+    def objectives(self) -> dict[str, float]:
+        """Every objective of the plan: ``makespan`` [s], ``energy`` [J], ``flight_time`` [s], ``drones``."""
+        drones = {t.drone for t in self.trips} | ({t.sortie.drone for t in self.schedule.sorties} if self.schedule else set())
+        return {"makespan": self.makespan_s, "energy": self.energy_j, "flight_time": self.flight_time_s,
+                "drones": float(len(drones))}
+
+    def flights_frame(self) -> pd.DataFrame:
+        """One row per sortie and trip: drone, kind, customers, start, end [s], energy [J], slack [s].
+
+        ``slack_s`` is the endurance slack of a sortie; trips have none (NaN).
+        """
+        rows = []
+        if self.schedule:
+            for t in self.schedule.sorties:
+                s = t.sortie
+                rows.append((s.drone, "sortie", s.customers, t.takeoff_s, t.touchdown_s, t.energy_j, t.slack_s))
+        for t in self.trips:
+            rows.append((t.drone, "trip", t.customers, t.start_s, t.end_s, t.energy_j, float("nan")))
+        return pd.DataFrame(rows, columns=["drone", "kind", "customers", "start_s", "end_s", "energy_j", "slack_s"])
+
+    def to_dataframe(self) -> pd.DataFrame:
+        """One row per activity of every vehicle, sorted by start time (see :meth:`Schedule.to_dataframe`).
+
+        A based drone's trip is one ``trip`` row from take-off to touchdown.
+        """
+        frame = self.schedule.to_dataframe() if self.schedule else pd.DataFrame(
+            columns=["vehicle", "activity", "from_node", "to_node", "start_s", "end_s"])
+        rows = [(f"drone {t.drone}", "trip", 0, 0, t.start_s, t.end_s) for t in self.trips]
+        if rows:
+            extra = pd.DataFrame(rows, columns=frame.columns)
+            frame = extra if frame.empty else pd.concat([frame, extra], ignore_index=True)
+            frame = frame.sort_values(["start_s", "vehicle"], kind="stable").reset_index(drop=True)
+        return frame
 
     @property
     def sortie_energy_j(self) -> list[float]:

@@ -100,7 +100,7 @@ class SortieTable:
     def __init__(self, problem: Problem, dtype: DroneType):
         self.problem = problem
         self.dtype = dtype
-        n = problem.truck_time_s.shape[0]
+        n = problem.parcel_kg.shape[0]
         c1 = problem.end_depot
         end = np.full((n, n, n), -np.inf)
         jj, kk = np.meshgrid(np.arange(n), np.arange(n), indexing="ij")

@@ -73,8 +73,11 @@ def _walk(problem: MultiTripProblem, class_index: int, trip: Trip, out: list[str
     return t + cls.time_s[here, 0]
 
 
-def evaluate(problem: MultiTripProblem, solution: MultiTripSolution) -> MultiTripEvaluation:
-    """Recompute every trip of ``solution`` and list what breaks a rule."""
+def evaluate(problem: MultiTripProblem, solution: MultiTripSolution, elsewhere: frozenset = frozenset()) -> MultiTripEvaluation:
+    """Recompute every trip of ``solution`` and list what breaks a rule.
+
+    ``elsewhere``: customers other vehicles serve (a truck); the coverage check leaves them to the caller.
+    """
     v: list[str] = []
     classes = problem.drone_class_index
     reports = []
@@ -117,6 +120,8 @@ def evaluate(problem: MultiTripProblem, solution: MultiTripSolution) -> MultiTri
                          f"previous trip's end {prev_end:.3f} s + turnaround {turn} s")
     unserved = set(int(c) for c in solution.unserved)
     for c in problem.customers:
+        if int(c) in elsewhere:
+            continue
         count = served.get(int(c), 0)
         if count > 1:
             v.append(f"customer {problem.node_ids[c]} is served {count} times")

@@ -4,24 +4,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from truckdrone.routing.solution import Trip, TripReport
 
-@dataclass(frozen=True)
-class Trip:
-    """One trip: drone ``drone`` leaves the depot at ``start_s`` and serves ``customers`` in order.
-
-    Attributes
-    ----------
-    drone : int
-        Drone number 0..K-1 (classes numbered in fleet order).
-    customers : tuple of int
-        Customer indices 1..n in visiting order.
-    start_s : float
-        Take-off time at the depot [s].
-    """
-
-    drone: int
-    customers: tuple[int, ...]
-    start_s: float
+__all__ = ["MultiTripEvaluation", "MultiTripSolution", "Trip", "TripReport"]
 
 
 @dataclass(frozen=True)
@@ -42,20 +27,6 @@ class MultiTripSolution:
     def drone_trips(self, drone: int) -> list[Trip]:
         """Trips of ``drone`` by start time."""
         return sorted((t for t in self.trips if t.drone == drone), key=lambda t: t.start_s)
-
-
-@dataclass(frozen=True)
-class TripReport:
-    """What the evaluator found for one trip."""
-
-    drone: int
-    customers: tuple[int, ...]
-    start_s: float
-    end_s: float
-    energy_j: float
-    payload_kg: float
-    flight_s: float
-    energy_ok: bool
 
 
 @dataclass(frozen=True)
