@@ -3,7 +3,8 @@
 Every option is first scored by a vectorised estimate of the makespan it adds
 from the current timing (truck: detour + service; sortie (v, i, k): launch
 and recovery handling plus the truck's wait for the drone at k, options whose
-hovering would obviously exceed the endurance window dropped); the best few
+waiting would obviously break the endurance rule dropped: hovering where the
+rules charge it, nothing where they charge only the flight); the best few
 are then timed exactly (:func:`routing.fstsp.timing.compute`, re-timed from
 the first changed stop) and the best exact one is taken.
 """
@@ -82,8 +83,10 @@ class Inserter:
                 sl = dd.launch_s[i]
                 lag = sl if d.lag_at_end else 0.0
                 takeoff = dep[pi] + lag
-                est = sl + dd.recovery_s + np.maximum(takeoff + dd.flight[i, j, k] - dep[pk] - sl, 0.0)
-                reach = arr[pk] + sl - takeoff <= dd.end[i, j, k]
+                # the truck's delay at i: the launch, unless a depot launch does not hold it (Ponza)
+                held = sl if d.rules.depot_launch_holds_truck else np.where(i == 0, 0.0, sl)
+                est = held + dd.recovery_s + np.maximum(takeoff + dd.flight[i, j, k] - dep[pk] - held, 0.0)
+                reach = self._may_last(i, j, k, dd, arr[pk] + held, takeoff, lag)
                 ests.append(est[reach])
                 who.append(np.full(int(reach.sum()), x))
                 frm.append(i[reach])
@@ -105,6 +108,24 @@ class Inserter:
             else:
                 out.append((float(est[t]), "drone", (d.drones[who[t]].id, int(frm[t]), j, int(to[t]))))
         return out
+
+    def _may_last(self, i, j: int, k, dd, truck_at_k, takeoff, lag) -> np.ndarray:
+        """Which sorties (i, j, k) may still meet their endurance when the truck reaches k at ``truck_at_k``.
+
+        Only what the rules' endurance window charges for waiting is checked
+        (the candidate mask has already checked the flight): hovering from
+        take-off to touchdown (Murray & Raj), nothing (Murray & Chu's flight
+        plus recovery), or, for launches at customers, the time from the
+        launch's start to the recovery's end (Ponza).  The touchdown is taken
+        no earlier than ``truck_at_k``, a launch that starts ``lag`` before the
+        take-off.  Arrays over the options [s].
+        """
+        window = self.data.window
+        if window == "takeoff_to_touchdown":
+            return truck_at_k - takeoff <= dd.end[i, j, k]
+        if window == "launch_to_recovery_end":
+            return (i == 0) | (truck_at_k + dd.recovery_s - (takeoff - lag) <= dd.end[i, j, k])
+        return np.ones(len(i), dtype=bool)
 
     def insert(self, plan: Plan, timing: Timing, j: int, rng=None, noise: float = 0.0):
         """Insert ``j`` at its best timed option; returns (plan, timing) (new objects)."""
