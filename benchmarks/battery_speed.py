@@ -8,7 +8,7 @@ Run ``python -m benchmarks.battery_speed [--quick]``.  Prints, in order:
    profiles (SoC difference in points, cut-off time difference in s);
 3. build time of the table T[w, d, v, SoC] on the paper's grid (4 × 10 × 11 × 10)
    and look-up error against direct simulation at off-grid SoC;
-4. for each pack variant of specs/battery.md §3.4, the Set A / Set B ranks of the
+4. for each pack variant of docs/battery.md §4, the Set A / Set B ranks of the
    paper's orders over all 720 orders and Table 3 battery-aware against energy
    summing (docs/battery.md quotes this output).
 """

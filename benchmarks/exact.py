@@ -19,7 +19,7 @@ tour).  The returned plan is re-evaluated by the validate hook.
 Targets (``summary``): on runs the archive marks optimal, prove an objective
 within 0.01 % of the archived one; on the others match or beat the archived
 incumbent (within the 0.02 s by which archived schedules overlap serialised
-operations, ``specs/mfstsp.md`` §7); median of our time / Gurobi's ≤ 0.1.
+operations, ``docs/rules.md`` §"Archived schedules and tolerances"); median of our time / Gurobi's ≤ 0.1.
 
 Writes ``exact.csv`` (resumable) and ``exact.md`` into ``--out``.
 
@@ -48,7 +48,7 @@ from truckdrone.routing.fstsp.exact import solve_exact
 from truckdrone.routing.solution import Solution, Sortie
 
 ARCHIVE_TOL_S = 0.02
-"""Archived schedules start some serialised operations up to 11 ms early (specs/mfstsp.md §7)."""
+"""Archived schedules start some serialised operations up to 11 ms early (``docs/rules.md`` §"Archived schedules and tolerances")."""
 
 PROOF_REL = 1e-4
 """Gurobi's default relative MIP gap: "optimal within 0.01 %"."""

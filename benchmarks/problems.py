@@ -55,7 +55,7 @@ from truckdrone.instances.mfstsp import (UavRow, energy_model_for, find_vehicle_
 from truckdrone.routing.problem import DroneType, Problem, Rules, Uav
 
 LIU_HALF_RHO_CDA = 0.0296
-"""Liu et al. (2017) parasite constant ½ρΣC_DA [kg/m] (specs/mfstsp.md §4.1)."""
+"""Liu et al. (2017) parasite constant ½ρΣC_DA [kg/m] (``docs/energy-models.md`` §"mfstsp-nonlinear")."""
 LIU_DISC = 0.3051
 """Liu et al. (2017) induced constant sqrt(2nρς) [kg^½ m^-½]."""
 LIU_K1 = 0.8554
@@ -127,7 +127,7 @@ def physical_drone(row: UavRow, name: str = "murray-raj-uav") -> Drone:
 
 
 def vehicle_row(vehicles: int) -> UavRow:
-    """The UAV row of Murray & Raj's vehicle file 101–104 (specs/mfstsp.md §1.4)."""
+    """The UAV row of Murray & Raj's vehicle file 101–104 (``docs/formats.md`` §"Vehicle files")."""
     try:
         takeoff, cruise, landing, energy_j, range_class = MFSTSP_VEHICLES[int(vehicles)]
     except (KeyError, ValueError):

@@ -39,7 +39,7 @@ from truckdrone.energy.sustainability import (DIESEL_VAN, DIESEL_VAN_PHASE, E_TR
 
 TABLES = ("table3", "rho1", "table5", "breakeven", "table8", "table9", "cpfh", "models")
 
-# Published values (Figliozzi 2018); the tests in tests/test_sustainability_paper.py check them with tolerances.
+# Published values (Figliozzi 2018); the tests in tests/energy/test_sustainability_paper.py check them with tolerances.
 TABLE4 = [[1340, 362, 173], [785, 224, 113], [413, 131, 72], [219, 83, 50], [127, 58, 37]]
 TABLE6 = [[214, 26], [137, 20], [85, 15], [58, 12], [42, 10]]
 TABLE7 = [2.1, 1.9, 1.7, 1.6, 1.5]

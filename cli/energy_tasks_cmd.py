@@ -3,7 +3,7 @@
 Reads ``task, payload_g, distance_m`` rows, flies them in the given, best or
 worst order on an ideal (energy-counting) or SoC-aware (LiPo equivalent
 circuit) battery, choosing each task's speed greedily, and prints per task the
-speed, energy and SoC before/after (specs/cli.md).
+speed, energy and SoC before/after (``docs/cli.md`` §"energy").
 """
 
 from __future__ import annotations

@@ -2,7 +2,7 @@
 
 :func:`run` takes the parsed ``solve`` arguments (``problem_path``,
 ``format``, ``energy``, ``drones``, ``method``, ``time_limit``, ``seed``,
-``out``, ``json``) and returns the JSON-ready report of ``specs/cli.md``.
+``out``, ``json``) and returns the JSON-ready report of ``docs/cli.md`` §"solve".
 """
 
 from __future__ import annotations

@@ -90,7 +90,7 @@ MFSTSP_VEHICLES = {
     103: (7.8232, 15.6464, 3.9116, 291_094.0, "low"),
     104: (7.8232, 15.6464, 3.9116, 562_990.0, "high"),
 }
-"""The four UAV types of Murray & Raj (2020) (``tbl_vehicles_10x.csv``; mfstsp.md §1.4)."""
+"""The four UAV types of Murray & Raj (2020) (``tbl_vehicles_10x.csv``; ``docs/formats.md`` §"Vehicle files")."""
 
 
 def matternet_m2(vehicle_file: int = 101) -> Preset:

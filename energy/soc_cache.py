@@ -4,8 +4,8 @@ The table of :mod:`energy.task_table` covers depot round trips.  For general
 sorties and trips (several stops, waits, any legs) :class:`SocCache` keys a
 flight by its segment powers and durations, simulates it once from every
 starting SoC of a grid (one vectorised battery call), and answers later
-queries by linear interpolation in SoC (specs/battery.md §4: ranks were stable
-from a 2 % grid).
+queries by linear interpolation in SoC (``docs/battery.md`` §"Speed": order
+ranks are stable from a 2 % grid).
 """
 
 from __future__ import annotations

@@ -82,7 +82,7 @@ class SequenceResult:
     exhausted_during: str | None
 
     def to_dict(self) -> dict:
-        """The JSON document of ``truckdrone energy tasks`` (specs/cli.md)."""
+        """The JSON document of ``truckdrone energy tasks`` (``docs/cli.md`` §"energy")."""
         return {"order": list(self.order),
                 "tasks": [{k: v for k, v in asdict(r).items() if k != "completed"} for r in self.runs],
                 "final_soc": self.final_soc, "exhausted": self.exhausted,

@@ -2,7 +2,7 @@
 
 C. Cheng, Y. Adulyasak and L.-M. Rousseau, *Drone routing with energy
 function: formulation and exact algorithm*, Transportation Research Part B
-139 (2020) 364–387.  File format (``shared/data/cheng_drp_a/README.md``):
+139 (2020) 364–387.  File format (``docs/formats.md`` §"Multi-trip"):
 ``CustNum n``, ``DroneNum K``, a ``#`` header, then ``node x y demand_kg
 ready due`` for nodes 0 (depot, its due time the horizon), 1..n, n + 1 (the
 depot again).

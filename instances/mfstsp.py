@@ -1,7 +1,7 @@
 """Murray & Raj (2020) mFSTSP problem folders, vehicle files and solution files.
 
-Formats, rules and formulas: ``specs/mfstsp.md`` (§1 formats, §2 travel times,
-§4 endurance models).  A problem folder holds ``tbl_locations.csv`` and
+Formats and travel times: ``docs/formats.md`` §"Murray & Raj folders"; rules:
+``docs/rules.md``; endurance models: ``docs/energy-models.md``.  A problem folder holds ``tbl_locations.csv`` and
 ``tbl_truck_travel_data_PG.csv``; the vehicle files ``tbl_vehicles_10x.csv``
 live in the folder's parent (``Problems/``) or next to it.
 """
@@ -21,16 +21,16 @@ from truckdrone.instances.errors import FormatError, parse_number, require_file
 from truckdrone.routing.problem import DroneType, Problem, Rules, Uav
 
 EARTH_RADIUS_M = 6_378_100.0
-"""Earth radius of Murray & Raj's code [m] (mfstsp.md §2.2)."""
+"""Earth radius of Murray & Raj's code [m] (``docs/formats.md`` §"Drone leg times")."""
 
 MILE_M = 1609.34
-"""One mile in their code [m] (mfstsp.md §4.5)."""
+"""One mile in their code [m] (``docs/energy-models.md`` §"Limit models")."""
 
 ETYPES = {1: "mfstsp-nonlinear", 2: "mfstsp-linear", 3: "fixed-time", 4: "unlimited", 5: "fixed-range"}
 """Murray & Raj's ``Etype`` numbers and our model names."""
 
 FIXED_TIME_S = {457503: 350.0, 904033: 700.0, 291094: 700.0, 562990: 1400.0}
-"""Etype 3: endurance chosen by the integer part of the battery energy (mfstsp.md §4.3)."""
+"""Etype 3: endurance chosen by the integer part of the battery energy (``docs/energy-models.md`` §"Limit models")."""
 
 LOCATION_FIELDS = ["nodeID", "nodeType", "latDeg", "lonDeg", "altMeters", "parcelWtLbs"]
 TRUCK_FIELDS = ["from location i", "to location j", "time [sec]", "distance [meters]"]
@@ -76,7 +76,7 @@ class VehicleFile:
 
 
 def read_locations(path: Path) -> Locations:
-    """Read ``tbl_locations.csv`` (mfstsp.md §1.2)."""
+    """Read ``tbl_locations.csv`` (``docs/formats.md`` §"tbl_locations.csv")."""
     path = require_file(Path(path), "tbl_locations.csv")
     ids, lat, lon, alt, wt = [], [], [], [], []
     depot_seen = False
@@ -121,7 +121,10 @@ def read_locations(path: Path) -> Locations:
 
 
 def read_truck_times(path: Path, n_nodes: int) -> tuple[np.ndarray, np.ndarray]:
-    """Read ``tbl_truck_travel_data_PG.csv`` into (n, n) matrices of times [s] and distances [m] (mfstsp.md §1.3)."""
+    """Read ``tbl_truck_travel_data_PG.csv`` into (n, n) matrices of times [s] and distances [m].
+
+    ``docs/formats.md`` §"tbl_truck_travel_data_PG.csv".
+    """
     path = require_file(Path(path), "tbl_truck_travel_data_PG.csv")
     tau = np.full((n_nodes, n_nodes), np.nan)
     dist = np.zeros((n_nodes, n_nodes))
@@ -148,7 +151,7 @@ def read_truck_times(path: Path, n_nodes: int) -> tuple[np.ndarray, np.ndarray]:
 
 
 def read_vehicles(path: Path) -> VehicleFile:
-    """Read a ``tbl_vehicles_<ID>.csv`` (mfstsp.md §1.4); speeds in m/s, capacity in lb."""
+    """Read a ``tbl_vehicles_<ID>.csv`` (``docs/formats.md`` §"Vehicle files"); speeds in m/s, capacity in lb."""
     path = require_file(Path(path), "vehicle file")
     truck_service = None
     uavs = []
@@ -184,7 +187,7 @@ def read_vehicles(path: Path) -> VehicleFile:
 
 
 def haversine_m(lat1, lon1, lat2, lon2) -> np.ndarray:
-    """Great-circle distance [m] with Murray & Raj's Earth radius (mfstsp.md §2.2)."""
+    """Great-circle distance [m] with Murray & Raj's Earth radius (``docs/formats.md`` §"Drone leg times")."""
     p1, p2 = np.radians(lat1), np.radians(lat2)
     dp = p2 - p1
     dl = np.radians(lon2) - np.radians(lon1)
@@ -193,7 +196,7 @@ def haversine_m(lat1, lon1, lat2, lon2) -> np.ndarray:
 
 
 def uav_legs(loc: Locations, uav: UavRow) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Take-off, cruise, landing times [s] and distances [m] of every leg (mfstsp.md §2.2).
+    """Take-off, cruise, landing times [s] and distances [m] of every leg (``docs/formats.md`` §"Drone leg times").
 
     Take-off includes a worst-case 180° yaw; legs shorter than 1 m take no time.
     """
@@ -220,7 +223,7 @@ def with_end_depot(matrix: np.ndarray) -> np.ndarray:
 
 
 def uav_drone(uav: UavRow, name: str) -> Drone:
-    """The drone spec of a UAV row: 1.5-kg airframe (mfstsp.md §4.1), speeds and altitude from the file."""
+    """The drone spec of a UAV row: 1.5-kg airframe (``docs/energy-models.md``), speeds and altitude from the file."""
     return Drone(name=name, body_mass_kg=1.5, battery_mass_kg=0.0, payload_kg=0.0,
                  max_payload_kg=uav.capacity_lb * LB_TO_KG, takeoff_speed_m_s=uav.takeoff_speed_m_s,
                  cruise_speed_m_s=uav.cruise_speed_m_s, landing_speed_m_s=uav.landing_speed_m_s,

@@ -1,9 +1,9 @@
 """Murray & Raj (2020) problem folders read as drone-only multi-trip problems.
 
 The truck is left out: the UAVs of the vehicle file fly multi-parcel trips
-from the depot.  Every leg uses the times of ``specs/mfstsp.md`` §2.2
+from the depot.  Every leg uses the times of ``docs/formats.md`` §"Drone leg times"
 (take-off with the worst-case 180° yaw, cruise, landing; haversine distance
-with their Earth radius) and the segment powers of §4.1 (or the chosen
+with their Earth radius) and the segment powers of ``docs/energy-models.md`` (or the chosen
 model) with the payload then on board; the service time of the vehicle file
 (60 s) is spent on the ground at no energy; the battery is the full
 ``batteryPower``; the capacity (5 lb) holds for a whole trip.  Customers over

@@ -1,6 +1,6 @@
 """Murray & Raj's ``tbl_solutions_<vehicle>_<numUAVs>_<IP|Heuristic>.csv`` files: read and write.
 
-Layout in ``specs/mfstsp.md`` §1.5.  Reading extracts only the decisions:
+Layout in ``docs/formats.md`` §"Murray & Raj solution files".  Reading extracts only the decisions:
 the route (the ``Travel from node i to node j`` rows), the sorties (``Prepare
 to launch`` → ``Serving UAV customer`` → ``Recovered …``) and the order of the
 truck's operations at each stop.  Writing produces the same layout from an

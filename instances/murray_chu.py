@@ -2,8 +2,8 @@
 
 C. Murray and A. Chu, *The flying sidekick traveling salesman problem:
 optimization of drone-assisted parcel delivery*, Transportation Research
-Part C 54 (2015) 86–109.  Format and rules: ``specs/fstsp_murray_chu.md``
-§1–2.  A folder holds (comma separated, no header):
+Part C 54 (2015) 86–109.  Format: ``docs/formats.md``
+§"Murray & Chu folders"; rules: ``docs/rules.md`` §"Murray & Chu's readings".  A folder holds (comma separated, no header):
 
 * ``nodes.csv`` — rows ``id, x, y, flag`` for nodes 0..c+1; x, y in miles;
   for customers the flag is *isTooHeavy*, for the depot a speed label;

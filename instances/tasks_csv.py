@@ -1,6 +1,6 @@
 """Delivery task sets in CSV: one task per row with columns ``task, payload_g, distance_m``.
 
-The format of ``truckdrone energy tasks --tasks FILE.csv`` (specs/cli.md).  A
+The format of ``truckdrone energy tasks --tasks FILE.csv`` (``docs/cli.md`` §"energy").  A
 header row names the columns (any order; further columns are ignored), lines
 starting with ``#`` are comments.  Payloads are in grams (as in Baek et al.
 2018, Tables 2–3), distances in metres (one way, depot to customer).

@@ -1,7 +1,7 @@
 """The independent evaluator: least schedule and every rule check for given decisions.
 
 Given a route, sorties and (optionally) the operation order at each stop,
-every timing rule of ``specs/mfstsp.md`` §3.3 is a difference constraint
+every timing rule of ``docs/rules.md`` §"Timing at a stop" is a difference constraint
 ``t_b ≥ t_a + w``; endurance is a backward edge ``T ≥ D − End``.  The least
 solution (all times as early as possible, a₀ = 0) is found by longest paths
 (:func:`least_schedule`: forward sweeps in route order plus relaxation of the

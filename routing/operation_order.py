@@ -1,6 +1,6 @@
 """Choosing the order of launches, recoveries and the truck's delivery at each stop.
 
-The order at a stop is a decision (``specs/mfstsp.md`` §1.5, §8).  This module
+The order at a stop is a decision (``docs/rules.md`` §"Operation order").  This module
 searches for the orders that minimise the makespan of a fixed route and fixed
 sorties: a forward dynamic programme over the route whose state after a stop
 is the truck's departure time and the take-off times of the drones in the air.

@@ -107,7 +107,7 @@ class Rules:
 
     @classmethod
     def murray_chu(cls, reading: str = "mc") -> "Rules":
-        """Murray & Chu's FSTSP rules in one of three readings (``specs/fstsp_murray_chu.md`` §2).
+        """Murray & Chu's FSTSP rules in one of three readings (``docs/rules.md`` §"Murray & Chu's readings").
 
         ``"mc"`` Murray & Chu's MILP; ``"fm"`` Freitas et al. with Murray's timing;
         ``"po"`` Ponza's rules.

@@ -3,8 +3,8 @@
 A sortie ``(v, i, j, k)`` leaves the truck at ``i``, serves customer ``j``
 and meets the truck at ``k``.  Its flight profile is take-off, cruise and
 landing on leg i → j with the parcel on board, the ground service at ``j``,
-then take-off, cruise and landing on leg j → k empty (``specs/mfstsp.md``
-§2.2, §4).  The *endurance window* ``End`` is the longest time from take-off to
+then take-off, cruise and landing on leg j → k empty (``docs/formats.md``
+§"Drone leg times", ``docs/energy-models.md``).  The *endurance window* ``End`` is the longest time from take-off to
 touchdown the drone's energy model and battery allow, hovering (empty) at
 ``k`` while it waits for the truck (:meth:`EnergyModel.max_duration_s`).
 """
@@ -93,7 +93,7 @@ class SortieTable:
     ``end[i, j, k]`` is End(i, j, k) [s] and ``flight[i, j, k]`` the flight time
     τ'(i, j) + σ' + τ'(j, k) [s]; computed once, vectorised over j and k for
     each launch node i.  ``candidate[i, j, k]`` applies the structural rules of
-    ``specs/mfstsp.md`` §3.1, capacity, eligibility and energy (End ≥ flight,
+    ``docs/rules.md`` §"Sorties", capacity, eligibility and energy (End ≥ flight,
     or the rule's own endurance test).
     """
 

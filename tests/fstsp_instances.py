@@ -12,7 +12,7 @@ from truckdrone.routing.problem import DroneType, Problem, Rules, Uav
 UAV_101 = UavRow(vehicle_id=2, takeoff_speed_m_s=15.6464, cruise_speed_m_s=31.2928, landing_speed_m_s=7.8232,
                  yaw_rate_deg_s=360.0, cruise_alt_m=50.0, capacity_lb=5.0, launch_time_s=60.0,
                  recovery_time_s=30.0, service_time_s=60.0, battery_j=457503.0, range_class="low")
-"""Murray & Raj's vehicle file 101 UAV row (specs/mfstsp.md §1.4)."""
+"""Murray & Raj's vehicle file 101 UAV row (docs/formats.md §"Vehicle files")."""
 
 
 def random_problem(n_customers: int, n_drones: int, energy: str = "mfstsp-nonlinear", seed: int = 0,

@@ -224,7 +224,7 @@ def baek2018_pack(capacity_ah: float = BAEK2018_CAPACITY_AH, peukert_exponent: f
     """The 3S pack of Baek et al. (2018, §5.1) on the Chen & Rincón-Mora cell.
 
     Stated by the paper: 11.1 V nominal (3S), 9.0 V cut-off, converter
-    efficiency 0.9.  Chosen here (``specs/battery.md`` §1.6, §3.3): capacity
+    efficiency 0.9.  Chosen here (``docs/battery.md`` §2 and §4): capacity
     2.583 Ah instead of the stated 5 Ah (which the paper's tasks use only ~40 %
     of), resistance 0.3 × the CRM fit (a drone-grade pack; about 50 mΩ total),
     Peukert exponent 1.05 (an assumption; no published PX-04 value).

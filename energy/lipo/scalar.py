@@ -3,7 +3,7 @@
 A single profile through the vectorised loop spends its time in numpy call
 overhead (about 1.7 ms for a six-leg task); the same arithmetic on Python
 floats takes about a tenth of that.  :func:`energy.lipo.integrate.discharge`
-uses this path when the batch holds one profile; ``tests/test_battery_lipo.py``
+uses this path when the batch holds one profile; ``tests/energy/test_battery_lipo.py``
 checks that both paths agree to rounding.
 """
 

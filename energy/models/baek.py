@@ -17,7 +17,7 @@ logs of Jeurgens (TU/e 2016), ω ≤ 500 rad/s::
     g(ω) = 2.258e-7 ω³ + 3.866e-5 ω² + 5.137e-3 ω + 2.616  [W].
 
 The paper leaves A_f, A_t, C_d, r, A_p and C_t open and does not say whether
-g is per motor.  Following ``specs/battery.md`` §1.6 and §2, g is the power of
+g is per motor.  Following ``docs/battery.md`` §1, g is the power of
 **one** motor (at 500 rad/s it gives 43 W, half the 87 W mean the 6.96-Wh trip of
 Fig. 1 needs), so P = n · g(ω), and A_p is the disk area of **all** rotors.
 The two lumped constants K and X = ρ A_f C_d were then calibrated so that the
@@ -73,7 +73,7 @@ class BaekArDrone(EnergyModel):
         Thrust coefficient C_t of eq. (3) (the paper: "0.01 to 0.05", after
         Newman 1994; its eq. 3 carries a ½, so C_t is about twice the usual
         helicopter C_T).  Default 0.0557, calibrated with ``rotor_radius_m``
-        to the 6.96-Wh optimum of Fig. 1 (``specs/battery.md`` §2).
+        to the 6.96-Wh optimum of Fig. 1 (``docs/battery.md`` §1).
     rotor_radius_m : float
         Propeller radius r [m]; default 0.10 m (a 20 cm propeller, which fits
         the AR.Drone 2.0 rotor spacing).

@@ -1,7 +1,7 @@
 """Limit models: a fixed flight time, a fixed distance, or no limit at all.
 
 These are the endurance types 3, 5 and 4 of Murray & Raj (2020) (code of the
-public mFSTSP repository, ``Etype``; see ``specs/mfstsp.md`` §4.3–4.5) and the
+public mFSTSP repository, ``Etype``; see ``docs/energy-models.md`` §"Limit models") and the
 "endurance e" of Murray & Chu (2015).
 """
 

@@ -5,7 +5,8 @@ problem: parcel delivery with multiple drones*, Transportation Research Part C
 110 (2020) 368–398, §5 and the code of the public ``optimatorlab/mFSTSP``
 repository that produced their archived results (``Etype`` 1 and 2).  The
 formulas and constants are those of the code, written down in
-``specs/mfstsp.md`` §4.1–4.2 (the code, not the paper, fixed the archived
+``docs/energy-models.md`` §"mfstsp-nonlinear" and §"mfstsp-linear" (the code,
+not the paper, fixed the archived
 numbers; e.g. an airframe of 1.5 kg).
 """
 
@@ -23,7 +24,7 @@ _COS_ANGLE = math.cos(math.radians(10.0))  # angle of attack 10°
 
 
 def liu_thrust_n(mass_kg, airspeed_m_s):
-    """Thrust balancing weight and drag [N] (mfstsp.md §4.1).
+    """Thrust balancing weight and drag [N] (``docs/energy-models.md`` §"mfstsp-nonlinear").
 
     T(M, V) = sqrt((M g − 0.0279 (V cos 10°)²)² + (0.0296 V²)²), M the total mass [kg].
     """
@@ -33,7 +34,9 @@ def liu_thrust_n(mass_kg, airspeed_m_s):
 
 
 def liu_power_w(mass_kg, airspeed_m_s, vertical_speed_m_s=0.0):
-    """Induced + profile + parasite power of the nonlinear model [W] (mfstsp.md §4.1).
+    """Induced + profile + parasite power of the nonlinear model [W].
+
+    ``docs/energy-models.md`` §"mfstsp-nonlinear":
 
     P = 0.8554 T (|v_z|/2 + sqrt((v_z/2)² + T/0.3051²)) + 0.3177 T^1.5 + 0.0296 V³.
     Climb and descent both use the positive vertical speed, as the code does.
@@ -59,7 +62,7 @@ class MurrayRajNonlinear(EnergyModel):
 
     References
     ----------
-    Murray & Raj (2020), §5; ``specs/mfstsp.md`` §4.1.  Liu, Z., Sengupta, R.,
+    Murray & Raj (2020), §5; ``docs/energy-models.md`` §"mfstsp-nonlinear".  Liu, Z., Sengupta, R.,
     Kurzhanskiy, A. (2017), *A power consumption model for multi-rotor small
     unmanned aircraft systems*, ICUAS, eqs. (4)–(9).
     """
@@ -75,7 +78,7 @@ LINEAR_COEFFICIENTS = {
     31.2928: (24.2368, 1391.9916),
     15.6464: (210.8011, 181.2141),
 }
-"""Cruise speed [m/s] -> (A [W/kg], B [W]) of Murray & Raj's linear model (mfstsp.md §4.2)."""
+"""Cruise speed [m/s] -> (A [W/kg], B [W]) of Murray & Raj's linear model (``docs/energy-models.md`` §"mfstsp-linear")."""
 
 
 class MurrayRajLinear(EnergyModel):
@@ -87,7 +90,7 @@ class MurrayRajLinear(EnergyModel):
 
     References
     ----------
-    Murray & Raj (2020), §5; ``specs/mfstsp.md`` §4.2.
+    Murray & Raj (2020), §5; ``docs/energy-models.md`` §"mfstsp-linear".
     """
 
     name = "mfstsp-linear"

@@ -1,7 +1,8 @@
 """Fast least schedule of a plan, for the search's move evaluations.
 
 The same timing semantics as :func:`routing.evaluate.least_schedule`
-(``specs/mfstsp.md`` §3.3, §3.6): a forward sweep in route order gives the
+(``docs/rules.md`` §"Timing at a stop" and §"Variants without the truck or the driver"):
+a forward sweep in route order gives the
 earliest times, operations at a stop run in their order; a sortie whose
 endurance window would be exceeded puts a lower bound on the start of its
 launch (the evaluator's backward edge) and the sweep is redone from that

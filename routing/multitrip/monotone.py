@@ -12,8 +12,8 @@ leg.  Its energy cannot fall if
 
 Then an infeasible trip has only infeasible extensions and pruning is exact.
 Not every model has property 1: Murray & Raj's nonlinear model at 31.3 m/s
-draws *less* cruise power with a 1-lb parcel than empty (``specs/mfstsp.md``
-§4.1).  For such a class the enumeration prunes on a lower bound instead:
+draws *less* cruise power with a 1-lb parcel than empty (``docs/energy-models.md``
+§"mfstsp-nonlinear").  For such a class the enumeration prunes on a lower bound instead:
 every segment charged at the least power the segment kind draws over the
 mass range, which is non-decreasing under insertion by property 2, while
 each enumerated trip is still checked with its exact energy.

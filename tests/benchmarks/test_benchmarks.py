@@ -96,7 +96,7 @@ def test_energy_atlas_quick(tmp_path):
     summary = energy_atlas.run(tmp_path, quick=True, progress=False)
     assert len(summary["figures"]) == 16 and all((tmp_path / p).exists() for p in summary["figures"])
     text = (tmp_path / "atlas.md").read_text()
-    # Zhang et al. (2020) Fig. 7: LD range 10.4 km at 0.5 kg; ours 10.384 km (tests/test_energy_ld.py).
+    # Zhang et al. (2020) Fig. 7: LD range 10.4 km at 0.5 kg; ours 10.384 km (tests/energy/test_energy_ld.py).
     assert "| 7 | zhang-small | ld | range at 0.5 kg [km] | 10.4 | 10.4 |" in text
     frame = pd.read_csv(tmp_path / "atlas.csv")
     assert set(frame["drone"]) == {"zhang-small", "zhang-large"}
@@ -106,7 +106,7 @@ def test_energy_atlas_quick(tmp_path):
 
 def test_physical_drone_reproduces_liu_hover_and_disc():
     # The spec is written from Liu's constants, so r3's hover (induced kappa w T + profile kappa2 W^1.5, eta = 1)
-    # must equal mfstsp-nonlinear's empty hover 175.922498 W (specs/mfstsp.md §4.1) to rounding, and rh's
+    # must equal mfstsp-nonlinear's empty hover 175.922498 W (docs/energy-models.md §"mfstsp-nonlinear") to rounding, and rh's
     # hover is W^1.5 / sqrt(2 n rho s) = W^1.5 / 0.3051.
     drone = physical_drone(vehicle_row(101))
     env = Environment(gravity_m_s2=9.8)
@@ -164,7 +164,7 @@ def test_sustainability_reproduces_rho1(tmp_path):
     sustainability.run(tmp_path, progress=False)
     frame = pd.read_csv(tmp_path / "sustainability.csv")
     rho = frame[frame["quantity"] == "rho_1 van / UAV (§6.2)"].iloc[0]
-    # Figliozzi (2018) §6.2: rho_1 "almost 47" (tests/test_sustainability_paper.py: half a unit).
+    # Figliozzi (2018) §6.2: rho_1 "almost 47" (tests/energy/test_sustainability_paper.py: half a unit).
     assert rho["ours"] == pytest.approx(47, abs=0.5)
 
 

@@ -1,4 +1,4 @@
-"""``truckdrone energy tasks``: the JSON document of specs/cli.md, orders, and input errors."""
+"""``truckdrone energy tasks``: the JSON document of docs/cli.md §"energy", orders, and input errors."""
 
 import json
 
@@ -34,7 +34,7 @@ def test_json_document(capsys):
 
 
 def test_best_and_worst_order_of_set_a(capsys):
-    # Baek et al. (2018) §5.2.1: best F->E->B->D->C->A, worst its mirror (tests/test_energy_tasks.py)
+    # Baek et al. (2018) §5.2.1: best F->E->B->D->C->A, worst its mirror (tests/energy/test_energy_tasks.py)
     best = json.loads(run(capsys, "--tasks", SET_A, "--order", "best", "--json")[1])
     worst = json.loads(run(capsys, "--tasks", SET_A, "--order", "worst", "--json")[1])
     assert "".join(best["order"]) == "FEBDCA" and "".join(worst["order"]) == "ACDBEF"

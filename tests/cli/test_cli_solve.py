@@ -51,7 +51,7 @@ def test_solve_exact_reports_a_bound(capsys):
     status, text, _ = run(capsys, "solve", folder, "--method", "exact", "--time-limit", "60", "--json")
     doc = json.loads(text)
     assert status == 0 and doc["status"] == "optimal"
-    # specs/mfstsp.md §3.5 and the archive: 101, 1 UAV, proven optimum 3408.714786 s
+    # docs/rules.md §"The least schedule" and the archive: 101, 1 UAV, proven optimum 3408.714786 s
     assert doc["objective_s"] == pytest.approx(3408.714786, abs=1e-3)
     assert doc["bound_s"] <= doc["objective_s"] + 1e-6
 

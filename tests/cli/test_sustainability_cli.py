@@ -1,4 +1,4 @@
-"""``truckdrone sustainability``: JSON documents (../shared/specs/cli.md) and input errors."""
+"""``truckdrone sustainability``: JSON documents (docs/cli.md §"sustainability") and input errors."""
 
 import json
 
@@ -17,7 +17,7 @@ def test_one_to_one_json(capsys):
     status, out, _ = run(capsys, "one-to-one", "--json")
     assert status == 0
     doc = json.loads(out)
-    # cli.md: at least uav_wh_per_km, vehicle_wh_per_km, rho_energy, rho_emissions.
+    # docs/cli.md §"sustainability": at least uav_wh_per_km, vehicle_wh_per_km, rho_energy, rho_emissions.
     assert doc["uav_wh_per_km"] == pytest.approx(777 / 36)
     assert doc["vehicle_wh_per_km"] == pytest.approx(1015.7, abs=0.01)
     assert doc["rho_energy"] == pytest.approx(doc["vehicle_wh_per_km"] / doc["uav_wh_per_km"])

@@ -33,7 +33,7 @@ def test_crm_cell_open_circuit_voltage():
 
 
 def test_pack_scaling_of_resistance_and_time_constants():
-    # specs/battery.md §3.2: R x n_s / (C_pack / C_cell) x r_scale; time constants R*C unchanged
+    # docs/battery.md §2 (pack scaling): R x n_s / (C_pack / C_cell) x r_scale; time constants R*C unchanged
     pack = baek2018_pack()
     ocv, r0, r_ts, tau_ts, r_tl, tau_tl = pack.circuit(0.5)
     factor = 3 / (pack.capacity_ah / 0.85) * 0.3
@@ -41,11 +41,11 @@ def test_pack_scaling_of_resistance_and_time_constants():
     r_cell = 0.3208 * math.exp(-29.14 * 0.5) + 0.04669
     assert r_ts == pytest.approx(factor * r_cell, rel=1e-12)
     assert tau_ts == pytest.approx(r_cell * (-752.9 * math.exp(-13.51 * 0.5) + 703.6), rel=1e-12)
-    assert 20 < tau_ts < 40 and 150 < tau_tl < 300      # ~33 s and ~220 s (battery.md §3.3)
+    assert 20 < tau_ts < 40 and 150 < tau_tl < 300      # ~33 s and ~220 s (docs/battery.md §2)
 
 
 def test_fast_matches_reference(model):
-    # specs/battery.md §4(i): the fast per-sub-leg scheme stays within 0.02 SoC points of dt = 1 s steps
+    # docs/battery.md §"Speed": the fast per-sub-leg scheme stays within 0.02 SoC points of dt = 1 s steps
     rng = np.random.default_rng(7)
     powers = rng.uniform(40.0, 160.0, size=(24, 6))
     durations = rng.uniform(5.0, 200.0, size=(24, 6))
@@ -111,14 +111,14 @@ def test_battery_protocol_and_shapes():
 
 
 def test_premise_soc_drop_grows_at_low_soc_and_with_payload(model):
-    # Baek et al. §4.2.1 and specs/battery.md §3.4: the same task costs more SoC from a lower SoC
+    # Baek et al. §4.2.1 and docs/battery.md §4: the same task costs more SoC from a lower SoC
     # (27.1 / 28.7 / 29.2 % from 1.0 / 0.6 / 0.4 for 520 g over 1 km) and more with a heavier payload.
     battery = LipoBattery()
     powers, durations = task_profile(model, 0.1, 1000.0, 8.0)
     soc0 = np.array([1.0, 0.6, 0.4])
     drop = soc0 - battery.discharge(powers, durations, soc=soc0).soc
     assert np.all(np.diff(drop) > 0)
-    assert drop[0] == pytest.approx(0.271, abs=0.015)   # within 1.5 points of battery.md's reference run
+    assert drop[0] == pytest.approx(0.271, abs=0.015)   # within 1.5 points of the reference run (docs/battery.md §4)
     heavy_p, heavy_d = task_profile(model, 0.3, 1000.0, 8.0)
     assert 1 - battery.discharge(heavy_p, heavy_d).soc > drop[0]
 

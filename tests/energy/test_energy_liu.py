@@ -11,7 +11,7 @@ from truckdrone.energy.models.murray_raj import liu_power_w
 from truckdrone.energy.models.rotor import profile_factors
 from truckdrone.energy.specs import Drone, Environment
 
-# Liu et al. (2017) fit for the 3DR IRIS+, the constants of mfstsp.md §4.1 (Murray & Raj's code):
+# Liu et al. (2017) fit for the 3DR IRIS+, the constants of docs/energy-models.md §"mfstsp-nonlinear" (Murray & Raj's code):
 # k1 = 0.8554, k2 = sqrt(2 n rho s) = 0.3051, c2 = 0.3177, c4 = 1/2 rho CDA = 0.0296, c5 = 0.0279, alpha = 10 deg.
 RHO = 1.225
 IRIS = Drone(name="iris-liu", body_mass_kg=1.5, n_rotors=4, rotor_area_m2=0.3051 ** 2 / (2 * 4 * RHO),

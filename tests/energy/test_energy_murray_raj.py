@@ -1,6 +1,6 @@
-"""Murray & Raj (2020) endurance models against the values of specs/mfstsp.md §4.
+"""Murray & Raj (2020) endurance models against the values of docs/energy-models.md.
 
-Tolerance 1e-6 (relative for powers, absolute in s for endurances): the spec
+Tolerance 1e-6 (relative for powers, absolute in s for endurances): the page
 prints values to 6 decimals, and the archive reproduces them to print rounding.
 """
 
@@ -22,7 +22,7 @@ def test_empty_hover_power():
     (5, 1440.702, 994.295, 835.968),
 ])
 def test_segment_powers_fast_uav(payload_lb, cruise, climb, descent):
-    """mfstsp.md §4.1 reference powers at q = 31.2928, p = 15.6464, r = 7.8232 (3 decimals given)."""
+    """docs/energy-models.md §"mfstsp-nonlinear" segment powers at q = 31.2928, p = 15.6464, r = 7.8232 (3 decimals given)."""
     model = get_model("mfstsp-nonlinear", matternet_m2(101).drone)
     mass = 1.5 + payload_lb * LB_TO_KG
     assert model.power_w(mass, 31.2928, 0.0) == pytest.approx(cruise, abs=5e-4)
@@ -44,7 +44,7 @@ def test_segment_powers_slow_uav(payload_lb, cruise, climb, descent):
 
 
 def _sortie_7_5_8(vehicle_file):
-    """Sortie 7→5→8 of problem 20170608T121355407419 (mfstsp.md §3.5): 1-lb parcel."""
+    """Sortie 7→5→8 of problem 20170608T121355407419 (docs/rules.md §"The least schedule"): 1-lb parcel."""
     d = matternet_m2(vehicle_file).drone
     tt = 50 / d.takeoff_speed_m_s + 0.5
     lt = 50 / d.landing_speed_m_s
@@ -68,7 +68,7 @@ def _sortie_7_5_8(vehicle_file):
     (104, 2952.480011, 2965.374773),
 ])
 def test_example_endurance(vehicle_file, nonlinear, linear):
-    """mfstsp.md §4.1–4.2 example End values; cruise times are given to 1e-6 s, hence 1e-5 s."""
+    """docs/energy-models.md example End values; cruise times are given to 1e-6 s, hence 1e-5 s."""
     p = matternet_m2(vehicle_file)
     profile = _sortie_7_5_8(vehicle_file)
     for name, expected in (("mfstsp-nonlinear", nonlinear), ("mfstsp-linear", linear)):

@@ -1,6 +1,6 @@
 """Task sequences, battery-aware speeds and task order: Baek et al. (2018) §5.2.
 
-Set-up of specs/battery.md §5: the baek model on ar-drone-2, the paper's speed grid 1-11 m/s, the paper's
+Set-up of docs/battery.md §4: the baek model on ar-drone-2, the paper's speed grid 1-11 m/s, the paper's
 procedure (one table, the pack rested before each task, greedy speed per task) and the ``baek-2018-3s``
 pack (CRM cell, r_scale 0.3, eta 0.9, 9.0 V cut-off, capacity 2.583 Ah calibrated so that energy summing
 leaves 15 % after Table 3).
@@ -52,7 +52,7 @@ def set_b(ar_drone):
 
 def test_set_a_best_order_first_and_mirror_last(set_a):
     # Baek et al. §5.2.1: Set A best F->E->B->D->C->A, worst the mirrored order.  Ours: ranks 1 and 720 of
-    # 720 (also without the Peukert factor, specs/battery.md §3.4); all orders complete here, with a spread
+    # 720 (also without the Peukert factor, docs/battery.md §4); all orders complete here, with a spread
     # of only 0.09 points (not the paper's "cannot finish").
     p, (orders, completed, soc) = set_a
     assert len(orders) == 720 and np.all(completed == 6)
@@ -81,7 +81,7 @@ def test_heaviest_longest_first_is_the_table3_order():
 def test_table3_battery_aware_below_energy_summing(ar_drone):
     # §5.2.2, Fig. 9: energy summing leaves 15 %, the battery-aware model is nearly exhausted during B (the
     # paper: ~17 points less).  15.0 % is our capacity calibration (2.583 Ah), checked to 0.1 point.  Battery-
-    # aware without a rate factor: 5.6 %, at least 8 points lower (specs/battery.md §5.4); with Peukert 1.05
+    # aware without a rate factor: 5.6 %, at least 8 points lower (docs/battery.md §4); with Peukert 1.05
     # the pack reaches cut-off during B, as in the paper.
     model, ideal = ar_drone
     tasks = read_tasks_csv(EXAMPLES / "baek_table3.csv")
@@ -96,7 +96,7 @@ def test_table3_battery_aware_below_energy_summing(ar_drone):
 
 def test_battery_aware_speed_below_energy_optimal(ar_drone):
     # §2, Fig. 1: the battery-aware optimum lies below the battery-agnostic one, and not higher at low SoC.
-    # Ours: 8.25 m/s against 8.5 m/s for 100 g over 1 km (specs/battery.md §3.4), on a 0.05 m/s grid.
+    # Ours: 8.25 m/s against 8.5 m/s for 100 g over 1 km (docs/battery.md §4), on a 0.05 m/s grid.
     model, _ = ar_drone
     p = TaskPlanner(model, LipoBattery(), [DeliveryTask("X", 0.1, 1000.0), DeliveryTask("Y", 0.4, 500.0)],
                     speeds_m_s=np.arange(5.0, 11.0 + 1e-9, 0.05))

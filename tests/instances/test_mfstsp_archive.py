@@ -1,7 +1,7 @@
-"""Re-evaluation of every archived Murray & Raj (2020) schedule in ../shared/data/mfstsp.
+"""Re-evaluation of every archived Murray & Raj (2020) schedule in the peer data set ``data/mfstsp``.
 
 Only the decisions (route, sorties, operation order per stop) are taken from
-each file; all times are recomputed.  specs/mfstsp.md §7: the archived values
+each file; all times are recomputed.  docs/rules.md §"Archived schedules and tolerances": the archived values
 are reproduced within 0.02 s, and within 1e-3 s for all but a few files whose
 archived schedule overlaps two serialised operations by a few ms (solver
 tolerance), so the archived value is slightly below the exact one.
@@ -49,13 +49,13 @@ def test_all_feasible_under_nonlinear_model(archive):
 
 
 def test_ip_101_1_exact(archive):
-    """specs/mfstsp.md §7: the 101_1_IP files match to print rounding (1e-6 s)."""
+    """docs/rules.md §"Archived schedules and tolerances": the 101_1_IP files match to print rounding (1e-6 s)."""
     diffs = [abs(ev.makespan_s - sf.objective_s) for f, sf, ev in archive if f.name == "tbl_solutions_101_1_IP.csv"]
     assert diffs and max(diffs) <= 1.5e-6
 
 
 def test_worked_example_schedule():
-    """specs/mfstsp.md §3.5 worked example: arrivals and makespan of problem 20170608T121355407419, 101_1_IP."""
+    """docs/rules.md §"The least schedule", worked example: arrivals and makespan of problem 20170608T121355407419, 101_1_IP."""
     folder = shared_path("data", "mfstsp", "Problems", "20170608T121355407419")
     sf = read_solution(folder / "tbl_solutions_101_1_IP.csv")
     ev = evaluate(read_problem(folder, 101, 1), sf.solution)

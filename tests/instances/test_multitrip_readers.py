@@ -125,7 +125,7 @@ def test_mfstsp_drone_only():
     cls = problem.fleet[0]
     assert cls.count == 4 and cls.capacity_kg == pytest.approx(5 * LB_TO_KG)
     assert cls.battery.usable_j == 457503 and np.all(problem.service_s[1:] == 60)
-    # mfstsp.md §2.2: TT = 50/15.6464 + 180/360, LT = 50/7.8232 on every leg
+    # docs/formats.md §"Drone leg times": TT = 50/15.6464 + 180/360, LT = 50/7.8232 on every leg
     assert cls.takeoff_s[0, 1] == pytest.approx(3.695623, abs=1e-6)
     assert cls.landing_s[0, 1] == pytest.approx(6.391247, abs=1e-6)
     result = solve(problem, method="exact", time_limit_s=10)

@@ -1,6 +1,6 @@
 """Murray & Chu (2015) FSTSP folders: reading, unit conversion and the three readings of their rules.
 
-The readings MC / FM / PO are those of ``specs/fstsp_murray_chu.md`` §2; s_L = s_R = 1 min.
+The readings MC / FM / PO are those of ``docs/rules.md`` §"Murray & Chu's readings"; s_L = s_R = 1 min.
 """
 
 import csv

@@ -61,7 +61,7 @@ def test_hover_service_costs_energy_ground_service_does_not():
 
 def test_monotonicity_is_detected():
     assert pruning_rule(generate(5, 1, energy="rh"), 0).monotone_power
-    # Murray & Raj's nonlinear model at 31.2928 m/s: a 1-lb parcel lowers cruise power (mfstsp.md §4.1)
+    # Murray & Raj's nonlinear model at 31.2928 m/s: a 1-lb parcel lowers cruise power (docs/energy-models.md §"mfstsp-nonlinear")
     problem = read_mfstsp_multitrip(DATA / "mfstsp_tiny", 101)
     rule = pruning_rule(problem, 0)
     assert not rule.monotone_power and rule.triangle and rule.exact
