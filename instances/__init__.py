@@ -5,6 +5,8 @@
 * ``mfstsp`` — a Murray & Raj (2020) problem folder (:mod:`instances.mfstsp`)
   and their ``tbl_solutions_*.csv`` files (:mod:`instances.mfstsp_solution`);
 * ``murray-chu`` — a Murray & Chu (2015) FSTSP folder (:mod:`instances.murray_chu`);
+* ``agatz`` — an Agatz, Bouman & Schmidt (2018) TSP-D ``.txt`` instance and
+  their solution files (:mod:`instances.agatz`);
 * ``json`` — truckdrone's own files (:mod:`instances.json_format`,
   :mod:`instances.json_solution`; schema in ``docs/formats.md``).
 """
@@ -20,18 +22,19 @@ from truckdrone.instances.errors import FormatError
 from truckdrone.routing.problem import Problem
 from truckdrone.routing.solution import Solution
 
-PROBLEM_FORMATS = ("mfstsp", "murray-chu", "json")
+PROBLEM_FORMATS = ("mfstsp", "murray-chu", "json", "agatz")
 EXAMPLES = Path(__file__).resolve().parent / "examples"
 
 
 def _readers():
-    from truckdrone.instances import json_format, mfstsp, murray_chu
-    return {"mfstsp": mfstsp.read_problem, "murray-chu": murray_chu.read_problem, "json": json_format.read_problem}
+    from truckdrone.instances import agatz, json_format, mfstsp, murray_chu
+    return {"mfstsp": mfstsp.read_problem, "murray-chu": murray_chu.read_problem, "json": json_format.read_problem,
+            "agatz": agatz.read_problem}
 
 
 def detect_format(path) -> str:
-    """``"mfstsp"``, ``"murray-chu"`` or ``"json"`` for a problem folder or file; :class:`FormatError` otherwise."""
-    from truckdrone.instances import mfstsp, murray_chu
+    """``"mfstsp"``, ``"murray-chu"``, ``"json"`` or ``"agatz"`` for a problem folder or file; :class:`FormatError` otherwise."""
+    from truckdrone.instances import agatz, mfstsp, murray_chu
     path = Path(path)
     if not path.exists():
         raise FormatError(path, "no such file or folder")
@@ -44,7 +47,10 @@ def detect_format(path) -> str:
                                 "nor nodes.csv, tau.csv and tauprime.csv (murray-chu)")
     if path.suffix.lower() == ".json" or _first_char(path) == "{":
         return "json"
-    raise FormatError(path, "unknown problem format: expected a problem folder or a .json file")
+    if agatz.is_instance_file(path):
+        return "agatz"
+    raise FormatError(path, "unknown problem format: expected a problem folder, a .json file or an Agatz TSP-D "
+                            ".txt instance")
 
 
 def _first_char(path: Path) -> str:
@@ -68,7 +74,8 @@ def read_problem(path, format: str = "auto", **options) -> Problem:
         ``mfstsp`` — ``vehicles``, ``n_uavs``, ``energy``, ``require_truck_at_depot``,
         ``require_driver``, ``battery``; ``murray-chu`` — ``endurance_min``,
         ``rules``, ``energy``, ``energy_params``, ``launch_time_s``,
-        ``recovery_time_s``; ``json`` — ``energy``, ``energy_params``.
+        ``recovery_time_s``; ``json`` — ``energy``, ``energy_params``; ``agatz`` —
+        ``n_drones``, ``energy``, ``energy_params``.
     """
     fmt = detect_format(path) if format == "auto" else format
     readers = _readers()
@@ -90,7 +97,7 @@ class SolutionRecord:
     Attributes
     ----------
     path : Path
-    format : {"json", "mfstsp"}
+    format : {"json", "mfstsp", "agatz"}
     problem_name : str or None
         The problem the file says it solves.
     solution : Solution
@@ -115,7 +122,8 @@ class SolutionRecord:
 
 
 def detect_solution_format(path) -> str:
-    """``"json"`` or ``"mfstsp"`` for a solution file; :class:`FormatError` otherwise."""
+    """``"json"``, ``"mfstsp"`` or ``"agatz"`` for a solution file; :class:`FormatError` otherwise."""
+    from truckdrone.instances import agatz
     path = Path(path)
     if not path.is_file():
         raise FormatError(path, "no such file")
@@ -126,13 +134,19 @@ def detect_solution_format(path) -> str:
         head = fh.read(64).decode("utf-8", "replace").lstrip("\ufeff")
     if head.startswith("problemName"):
         return "mfstsp"
-    raise FormatError(path, "unknown solution format: expected a truckdrone JSON file or a Murray & Raj "
-                            "tbl_solutions file (first line 'problemName, …')")
+    if agatz.is_solution_file(path):
+        return "agatz"
+    raise FormatError(path, "unknown solution format: expected a truckdrone JSON file, a Murray & Raj "
+                            "tbl_solutions file (first line 'problemName, …') or an Agatz TSP-D solution file")
 
 
 def read_solution(path, problem: Problem | None = None) -> SolutionRecord:
-    """Read a solution file (ours or Murray & Raj's); with ``problem``, check the nodes and drones it names."""
+    """Read a solution file (ours, Murray & Raj's or Agatz's); with ``problem``, check the nodes and drones it names."""
     fmt = detect_solution_format(path)
+    if fmt == "agatz":
+        from truckdrone.instances import agatz
+        s = agatz.read_solution(path, None if problem is None else problem.end_depot)
+        return SolutionRecord(Path(path), "agatz", s.instance_name, s.solution, s.total_cost_s, None)
     if fmt == "json":
         from truckdrone.instances.json_solution import read_solution as read_json
         s = read_json(path, problem)
