@@ -172,3 +172,29 @@ def examples_path(name: str) -> Path:
     if not path.is_file():
         raise InputError(f"no bundled example {name!r}; examples: {', '.join(example_names())}")
     return path
+
+
+SOLUTION_WRITERS = ("json", "mfstsp")
+
+
+def write_solution(path, problem: Problem, solution: Solution, evaluation=None, format: str = "auto") -> Path:
+    """Write ``solution`` of ``problem`` atomically; returns the path written.
+
+    Parameters
+    ----------
+    format : {"auto", "json", "mfstsp"}
+        ``"auto"``: Murray & Raj's ``tbl_solutions`` CSV for a ``.csv`` path,
+        truckdrone's JSON otherwise.  The CSV needs a problem with a truck and
+        an ``evaluation`` (it lists every timed activity).
+    """
+    fmt = ("mfstsp" if Path(path).suffix.lower() == ".csv" else "json") if format == "auto" else format
+    if fmt == "json":
+        from truckdrone.instances.json_solution import write_solution as write_json
+        return write_json(path, solution, problem, evaluation)
+    if fmt == "mfstsp":
+        from truckdrone.instances.mfstsp_solution import write_solution as write_mfstsp
+        if evaluation is None:
+            from truckdrone.routing.evaluate import evaluate
+            evaluation = evaluate(problem, solution)
+        return write_mfstsp(path, problem, solution, evaluation)
+    raise InputError(f"format: unknown solution format {format!r}; use auto, {', '.join(SOLUTION_WRITERS)}")

@@ -20,8 +20,8 @@ import numpy as np
 from truckdrone.energy import preset
 from truckdrone.energy.errors import InputError
 from truckdrone.instances.model_spec import make_model
-from truckdrone.instances.mfstsp import with_end_depot
-from truckdrone.instances.travel import distance_m, drone_legs, truck_times_s
+from truckdrone.routing.legs import with_end_depot
+from truckdrone.routing.legs import distance_m, drone_legs, truck_times_s
 from truckdrone.routing.problem import DroneType, Problem, Rules, Uav
 
 

@@ -22,9 +22,9 @@ from truckdrone.energy.registry import model_class
 from truckdrone.instances.errors import FormatError
 from truckdrone.instances.json_write import PROBLEM_FORMAT, TRAVEL_KEYS, VERSION, asdict, problem_to_dict, write_problem
 from truckdrone.instances.jsoncheck import Checker, load_json
-from truckdrone.instances.mfstsp import with_end_depot
+from truckdrone.routing.legs import with_end_depot
 from truckdrone.instances.model_spec import make_model, model_parameters, model_spec
-from truckdrone.instances.travel import METRICS, distance_m, drone_legs, truck_times_s
+from truckdrone.routing.legs import METRICS, distance_m, drone_legs, truck_times_s
 from truckdrone.routing.problem import DroneType, Problem, Rules, Uav
 
 __all__ = ["PROBLEM_FORMAT", "VERSION", "make_model", "model_spec", "override_fleet", "problem_from_dict",

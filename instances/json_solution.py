@@ -1,7 +1,7 @@
 """truckdrone's own JSON format for solutions (``truckdrone-solution``, version 1; ``docs/formats.md``).
 
 A solution file holds the decisions (truck route, sorties, optionally the
-operation order at some stops) and, for information, the objective and
+operation order at some stops, and the based drones' trips) and, for information, the objective and
 feasibility its writer found.  Reading it against a problem checks that every
 node and drone it names exists and that no sortie is recovered before it is
 launched; every other rule is the evaluator's business.
@@ -17,7 +17,7 @@ from pathlib import Path
 from truckdrone.instances.errors import SolutionError
 from truckdrone.instances.jsoncheck import Checker, load_json, to_json_value, write_json
 from truckdrone.routing.problem import Problem
-from truckdrone.routing.solution import Evaluation, Solution, Sortie
+from truckdrone.routing.solution import Evaluation, Solution, Sortie, Trip
 
 SOLUTION_FORMAT = "truckdrone-solution"
 VERSION = 1
@@ -60,11 +60,22 @@ def solution_from_dict(doc, path="<memory>") -> JsonSolution:
     """The decisions of a parsed ``truckdrone-solution`` document."""
     ck = Checker(path)
     ck.header(doc, SOLUTION_FORMAT, VERSION)
-    ck.object(doc, "", required=("format", "version", "truck_route"),
-              optional=("problem", "sorties", "operation_order", "objective_s", "feasible"))
+    ck.object(doc, "", required=("format", "version"),
+              optional=("problem", "truck_route", "sorties", "operation_order", "trips", "objective_s", "feasible"))
     name = None if doc.get("problem") is None else ck.string(doc["problem"], "problem")
+    if "truck_route" not in doc and "trips" not in doc:
+        ck.fail("truck_route", "missing: a solution has a truck_route, trips or both")
     route = [ck.integer(n, f"truck_route[{k}]", minimum=0)
-             for k, n in enumerate(ck.list(doc["truck_route"], "truck_route", min_len=2))]
+             for k, n in enumerate(ck.list(doc.get("truck_route", []), "truck_route",
+                                           min_len=2 if "truck_route" in doc and "trips" not in doc else 0))]
+    trips = []
+    for k, t in enumerate(ck.list(doc.get("trips", []), "trips")):
+        key = f"trips[{k}]"
+        ck.object(t, key, required=("drone", "customers", "start_s"))
+        customers = [ck.integer(c, f"{key}.customers[{m}]", minimum=1)
+                     for m, c in enumerate(ck.list(t["customers"], f"{key}.customers", min_len=1))]
+        trips.append(Trip(ck.integer(t["drone"], f"{key}.drone", minimum=0), tuple(customers),
+                          ck.number(t["start_s"], f"{key}.start_s", minimum=0.0)))
     sorties = []
     for k, s in enumerate(ck.list(doc.get("sorties", []), "sorties")):
         key = f"sorties[{k}]"
@@ -88,7 +99,8 @@ def solution_from_dict(doc, path="<memory>") -> JsonSolution:
     if "objective_s" in doc:
         objective = ck.number(doc["objective_s"], "objective_s", null_is_inf=True)
     feasible = None if doc.get("feasible") is None else ck.boolean(doc["feasible"], "feasible")
-    return JsonSolution(Path(str(path)), name, Solution(tuple(route), tuple(sorties), orders), objective, feasible)
+    return JsonSolution(Path(str(path)), name, Solution(tuple(route), tuple(sorties), orders, tuple(trips)),
+                        objective, feasible)
 
 
 def check_against_problem(doc: dict, solution: Solution, problem: Problem, path) -> None:
@@ -117,6 +129,13 @@ def check_against_problem(doc: dict, solution: Solution, problem: Problem, path)
         if s.launch in position and s.recovery in position and position[s.recovery] <= position[s.launch]:
             raise SolutionError(path, f"drone {s.drone} is recovered at node {s.recovery} before it is launched "
                                       f"at node {s.launch} (truck route order)", field=f"{key}.recovery")
+    for k, t in enumerate(solution.trips):
+        key = f"trips[{k}]"
+        if t.drone not in ids:
+            raise SolutionError(path, f"drone {t.drone} is not in problem {problem.name} (drones {ids})",
+                                field=f"{key}.drone")
+        for m, c in enumerate(t.customers):
+            node_ok(c, f"{key}.customers[{m}]")
     for node, ops in solution.operation_order.items():
         node_ok(node, f"operation_order.{node}")
         for m, op in enumerate(ops):
@@ -136,6 +155,8 @@ def solution_to_dict(solution: Solution, problem: Problem | None = None,
                       for s in solution.sorties]
     if solution.operation_order:
         doc["operation_order"] = {str(n): list(ops) for n, ops in solution.operation_order.items()}
+    if solution.trips:
+        doc["trips"] = [{"drone": t.drone, "customers": list(t.customers), "start_s": t.start_s} for t in solution.trips]
     if evaluation is not None:
         doc["objective_s"] = to_json_value(evaluation.makespan_s if math.isfinite(evaluation.makespan_s)
                                            else math.inf)

@@ -15,9 +15,9 @@ import numpy as np
 from truckdrone.energy import Battery, Environment, preset, preset_names
 from truckdrone.energy.errors import InputError
 from truckdrone.instances.jsoncheck import to_json_value, write_json
-from truckdrone.instances.mfstsp import with_end_depot
+from truckdrone.routing.legs import with_end_depot
 from truckdrone.instances.model_spec import model_spec
-from truckdrone.instances.travel import METRICS, distance_m, drone_legs, truck_times_s
+from truckdrone.routing.legs import METRICS, distance_m, drone_legs, truck_times_s
 from truckdrone.routing.problem import DroneType, Problem
 
 PROBLEM_FORMAT = "truckdrone-problem"

@@ -18,9 +18,9 @@ from truckdrone.energy.errors import InputError
 from truckdrone.energy.specs import LB_TO_KG
 from truckdrone.instances.csvrows import rows
 from truckdrone.instances.errors import FormatError, parse_number, require_file
+from truckdrone.routing.legs import haversine_m, with_end_depot
 from truckdrone.routing.problem import DroneType, Problem, Rules, Uav
 
-EARTH_RADIUS_M = 6_378_100.0
 """Earth radius of Murray & Raj's code [m] (``docs/formats.md`` §"Drone leg times")."""
 
 MILE_M = 1609.34
@@ -186,15 +186,6 @@ def read_vehicles(path: Path) -> VehicleFile:
     return VehicleFile(Path(path), truck_service, tuple(uavs))
 
 
-def haversine_m(lat1, lon1, lat2, lon2) -> np.ndarray:
-    """Great-circle distance [m] with Murray & Raj's Earth radius (``docs/formats.md`` §"Drone leg times")."""
-    p1, p2 = np.radians(lat1), np.radians(lat2)
-    dp = p2 - p1
-    dl = np.radians(lon2) - np.radians(lon1)
-    a = np.sin(dp / 2) ** 2 + np.cos(p1) * np.cos(p2) * np.sin(dl / 2) ** 2
-    return 2 * EARTH_RADIUS_M * np.arcsin(np.sqrt(np.clip(a, 0.0, 1.0)))
-
-
 def uav_legs(loc: Locations, uav: UavRow) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Take-off, cruise, landing times [s] and distances [m] of every leg (``docs/formats.md`` §"Drone leg times").
 
@@ -209,17 +200,6 @@ def uav_legs(loc: Locations, uav: UavRow) -> tuple[np.ndarray, np.ndarray, np.nd
     shape = d.shape
     return (np.where(moving, np.broadcast_to(tt, shape), 0.0), np.where(moving, ft, 0.0),
             np.where(moving, np.broadcast_to(lt, shape), 0.0), np.where(moving, d, 0.0))
-
-
-def with_end_depot(matrix: np.ndarray) -> np.ndarray:
-    """Append node c + 1 as a copy of the depot (row and column 0)."""
-    n = matrix.shape[0]
-    out = np.empty((n + 1, n + 1), dtype=matrix.dtype)
-    out[:n, :n] = matrix
-    out[n, :n] = matrix[0]
-    out[:n, n] = matrix[:, 0]
-    out[n, n] = matrix[0, 0]
-    return out
 
 
 def uav_drone(uav: UavRow, name: str) -> Drone:

@@ -35,7 +35,7 @@ from truckdrone.routing.fstsp.bound import held_times
 from truckdrone.routing.fstsp.exact_model import Model, drone_types, floor_units
 from truckdrone.routing.fstsp.exact_tsp import chain_lower_bound, truck_only_tour
 from truckdrone.routing.problem import Problem
-from truckdrone.routing.result import SolveResult, Statistics
+from truckdrone.routing.result import Result, Statistics
 from truckdrone.routing.solution import Evaluation, Solution, Sortie
 
 METHODS = ("auto", "cp-sat", "dp")
@@ -51,7 +51,7 @@ DEFAULT_SCALE = 1000.0
 
 def solve_exact(problem: Problem, time_limit_s: float = 60.0, warm_start=None,
                 log: Callable[[str], None] | None = None, *, scale: float = DEFAULT_SCALE,
-                method: str = "auto", workers: int | None = None, seed: int = 0) -> SolveResult:
+                method: str = "auto", workers: int | None = None, seed: int = 0) -> Result:
     """Solve an FSTSP / mFSTSP to proven optimality, or as far as the time limit allows.
 
     Parameters
@@ -61,7 +61,7 @@ def solve_exact(problem: Problem, time_limit_s: float = 60.0, warm_start=None,
         (sortie feasibility comes from :func:`routing.sorties.sortie_table`).
     time_limit_s : float
         Wall-time limit of the whole call [s].
-    warm_start : Solution or SolveResult, optional
+    warm_start : Solution or Result, optional
         A plan to start from (e.g. the heuristic's); ignored if infeasible.
     log : callable, optional
         Receives one line of text per event (new incumbent, end of search).
@@ -81,7 +81,7 @@ def solve_exact(problem: Problem, time_limit_s: float = 60.0, warm_start=None,
 
     Returns
     -------
-    SolveResult
+    Result
         ``status`` is ``"optimal"`` when the search closed, ``"feasible"``
         when it stopped at the time limit with a plan, ``"unknown"`` if it
         has none (cannot happen: the truck-only tour is always feasible);
@@ -166,7 +166,7 @@ def solve_exact(problem: Problem, time_limit_s: float = 60.0, warm_start=None,
         f"bound {bound:.6f} s, {runtime:.2f} s")
     stats = Statistics(iterations=branches, time_to_best_s=trace[-1][0], objective_trace=tuple(trace),
                        evaluations=len(trace))
-    return SolveResult(best_sol, best_eval, "optimal" if closed else "feasible", best_eval.makespan_s, bound,
+    return Result(best_sol, best_eval, "optimal" if closed else "feasible", best_eval.makespan_s, bound,
                        runtime, stats)
 
 

@@ -16,7 +16,7 @@ from truckdrone.routing.fstsp.plan import Plan
 from truckdrone.routing.fstsp.search import SearchParameters, SearchState, alns
 from truckdrone.routing.fstsp.timing import compute
 from truckdrone.routing.problem import Problem
-from truckdrone.routing.result import SolveResult, Statistics
+from truckdrone.routing.result import Result, Statistics
 from truckdrone.routing.solution import Solution
 from truckdrone.routing.stop import MaxRuntime, Phase, StoppingCriterion
 
@@ -73,7 +73,7 @@ def _better_than(progress, level: float):
 
 
 def solve(problem: Problem, stop: StoppingCriterion | None = None, seed: int = 0, initial: Solution | None = None,
-          progress=None, params: SearchParameters | None = None) -> SolveResult:
+          progress=None, params: SearchParameters | None = None) -> Result:
     """Plan one truck and its drones: adaptive large-neighbourhood search from two starts.
 
     The first half of the run (by the stopping criterion's progress) starts
@@ -98,7 +98,7 @@ def solve(problem: Problem, stop: StoppingCriterion | None = None, seed: int = 0
 
     Returns
     -------
-    SolveResult
+    Result
         The best plan with its operation orders, its evaluation by
         :func:`routing.evaluate.evaluate`, and the run's statistics.
     """
@@ -128,5 +128,5 @@ def solve(problem: Problem, stop: StoppingCriterion | None = None, seed: int = 0
         trace.append((runtime, ev.makespan_s))
     stats = Statistics(iterations=state.iterations, time_to_best_s=state.time_to_best_s,
                        objective_trace=tuple(trace), evaluations=inserter.evaluations)
-    return SolveResult(solution=solution, evaluation=ev, status="feasible" if ev.feasible else "infeasible",
+    return Result(solution=solution, evaluation=ev, status="feasible" if ev.feasible else "infeasible",
                        objective_s=ev.makespan_s, bound_s=None, runtime_s=runtime, statistics=stats)

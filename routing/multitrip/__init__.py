@@ -6,7 +6,7 @@
 >>> result.status
 'optimal'
 
-:func:`solve` returns a :class:`routing.result.SolveResult` whose
+:func:`solve` returns a :class:`routing.result.Result` whose
 ``solution`` is a :class:`MultiTripSolution` and ``evaluation`` its
 :class:`MultiTripEvaluation` by the independent evaluator
 (:func:`routing.multitrip.evaluate.evaluate`), run on every returned
@@ -23,7 +23,7 @@ from truckdrone.routing.multitrip.evaluate import evaluate
 from truckdrone.routing.multitrip.problem import DroneClass, MultiTripProblem, ProblemError, legs_from_points
 from truckdrone.routing.multitrip.solution import MultiTripEvaluation, MultiTripSolution, Trip
 from truckdrone.routing.multitrip.trips import evaluate_trips
-from truckdrone.routing.result import SolveResult, Statistics
+from truckdrone.routing.result import Result, Statistics
 
 __all__ = ["DroneClass", "MultiTripEvaluation", "MultiTripProblem", "MultiTripSolution", "ProblemError", "Trip",
            "evaluate", "legs_from_points", "servable_customers", "solve"]
@@ -52,7 +52,7 @@ def servable_customers(problem: MultiTripProblem) -> tuple[list[int], list[int]]
     return served, sorted(set(int(c) for c in problem.customers) - ok)
 
 
-def solve(problem: MultiTripProblem, method: str = "heuristic", time_limit_s: float = 30.0, seed: int = 0) -> SolveResult:
+def solve(problem: MultiTripProblem, method: str = "heuristic", time_limit_s: float = 30.0, seed: int = 0) -> Result:
     """Plan the trips of every drone.
 
     Parameters
@@ -103,7 +103,7 @@ def solve(problem: MultiTripProblem, method: str = "heuristic", time_limit_s: fl
         iterations = len(search.pool)
     runtime = time.perf_counter() - t0
     if trips is None:
-        return SolveResult(None, None, status, float("inf"), bound, runtime,
+        return Result(None, None, status, float("inf"), bound, runtime,
                            Statistics(iterations=iterations, evaluations=evaluations))
     solution = MultiTripSolution(tuple(sorted(trips, key=lambda t: (t.drone, t.start_s))), tuple(unserved))
     evaluation = evaluate(problem, solution)
@@ -111,4 +111,4 @@ def solve(problem: MultiTripProblem, method: str = "heuristic", time_limit_s: fl
         status = "unknown"
     statistics = Statistics(iterations=iterations, time_to_best_s=trace[-1][0] if trace else runtime,
                             objective_trace=tuple((t, k[1]) for t, k in trace), evaluations=evaluations)
-    return SolveResult(solution, evaluation, status, evaluation.makespan_s, bound, runtime, statistics)
+    return Result(solution, evaluation, status, evaluation.makespan_s, bound, runtime, statistics)

@@ -23,6 +23,7 @@ from truckdrone.energy.battery import BatteryModel
 from truckdrone.energy.errors import SpecError
 from truckdrone.energy.models.base import EnergyModel
 from truckdrone.energy.specs import Drone
+from truckdrone.routing.legs import EARTH_RADIUS_M, distance_m, haversine_m
 
 OBJECTIVES = ("makespan", "energy", "flight_time", "drones")
 """Objective names: end of the last trip [s], total trip energy [J], total
@@ -265,7 +266,7 @@ class MultiTripProblem:
 
 
 def legs_from_points(points: np.ndarray, drone: Drone, metric: str = "euclidean", yaw_s: float = 0.0,
-                     earth_radius_m: float = 6_378_100.0) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+                     earth_radius_m: float = EARTH_RADIUS_M) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Climb, cruise and descent times [s] and distances [m] of every leg between ``points``.
 
     Each leg climbs vertically to ``drone.cruise_altitude_m`` at
@@ -287,15 +288,12 @@ def legs_from_points(points: np.ndarray, drone: Drone, metric: str = "euclidean"
         Earth radius of the haversine distance [m].
     """
     p = np.asarray(points, dtype=float)
-    if metric == "euclidean":
-        d = np.hypot(p[:, None, 0] - p[None, :, 0], p[:, None, 1] - p[None, :, 1])
-    elif metric == "haversine":
-        lat, lon = np.radians(p[:, 0]), np.radians(p[:, 1])
-        a = (np.sin((lat[None, :] - lat[:, None]) / 2) ** 2
-             + np.cos(lat[:, None]) * np.cos(lat[None, :]) * np.sin((lon[None, :] - lon[:, None]) / 2) ** 2)
-        d = 2 * earth_radius_m * np.arcsin(np.sqrt(np.clip(a, 0.0, 1.0)))
-    else:
+    if metric not in ("euclidean", "haversine"):
         raise ProblemError("metric", f"must be 'euclidean' or 'haversine', got {metric!r}")
+    if metric == "euclidean":
+        d = distance_m(p, "xy")
+    else:
+        d = haversine_m(p[:, None, 0], p[:, None, 1], p[None, :, 0], p[None, :, 1], earth_radius_m)
     moving = d > 1e-9
     alt = drone.cruise_altitude_m
     tt = np.where(moving, alt / drone.takeoff_speed_m_s + yaw_s, 0.0)

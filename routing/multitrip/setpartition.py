@@ -23,6 +23,7 @@ import math
 import os
 import time
 from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
 from ortools.sat.python import cp_model
@@ -68,9 +69,32 @@ def _workers() -> int:
     return max(4, min(8, os.cpu_count() or 1))
 
 
+class Alternative(Protocol):
+    """Another way of serving customers, modelled beside the trips (e.g. a truck's tour).
+
+    ``build(model, makespan, time_scale)`` adds its variables and constraints
+    (its completion time at most ``makespan``) and returns, per customer it
+    can serve, the literal "served this way"; every customer is then served
+    by exactly one chosen trip or this way.  ``upper_bound(time_scale)`` bounds
+    its completion time in model units; ``capture(solver)`` reads its decisions
+    from a solution.
+    """
+
+    def build(self, model: cp_model.CpModel, makespan, time_scale: float) -> dict[int, object]: ...
+
+    def upper_bound(self, time_scale: float) -> int: ...
+
+    def capture(self, solver: cp_model.CpSolver) -> None: ...
+
+
 def solve_pool(problem: MultiTripProblem, pool: TripPool, time_limit_s: float, seed: int = 0,
-               hint: tuple[Trip, ...] | None = None, log: bool = False) -> PoolSolution:
-    """Best choice and schedule of trips from ``pool`` within ``time_limit_s``."""
+               hint: tuple[Trip, ...] | None = None, log: bool = False,
+               alternative: Alternative | None = None) -> PoolSolution:
+    """Best choice and schedule of trips from ``pool`` within ``time_limit_s``.
+
+    With ``alternative`` every customer is served by a trip or by it, and the
+    makespan covers both (the parallel drone scheduling TSP's joint model).
+    """
     t_start = time.perf_counter()
     model = cp_model.CpModel()
     n = len(pool)
@@ -83,6 +107,8 @@ def solve_pool(problem: MultiTripProblem, pool: TripPool, time_limit_s: float, s
         ub = int(math.floor(problem.horizon_s * TIME_SCALE + 1e-6))
     else:
         ub = int(sum(dur) + max(rel, default=0) + (max(turn) + 1) * (n + 1)) + 1
+    if alternative is not None:
+        ub = max(ub, alternative.upper_bound(TIME_SCALE))
     lst = [int(math.floor(s * TIME_SCALE + 1e-6)) if s * TIME_SCALE < ub else ub for s in pool.latest_start_s]
     x = [model.new_bool_var(f"x{t}") for t in range(n)]
     starts, ends, intervals = [], [], []
@@ -106,9 +132,10 @@ def solve_pool(problem: MultiTripProblem, pool: TripPool, time_limit_s: float, s
     for t, trip in enumerate(pool.customers):
         for c in trip:
             by_customer.setdefault(c, []).append(t)
-    for c in sorted(covered):
-        model.add_exactly_one(x[t] for t in by_customer[c])
     cmax = model.new_int_var(0, ub, "makespan")
+    other = alternative.build(model, cmax, TIME_SCALE) if alternative is not None else {}
+    for c in sorted(set(covered) | set(other)):
+        model.add_exactly_one([x[t] for t in by_customer.get(c, [])] + ([other[c]] if c in other else []))
     timed = any(rel[t] > dur[t] for t in range(n)) or any(lst[t] < ub for t in range(n))
     y_vars: dict = {}
     used = [_drone_load(model, problem, k, [t for t in range(n) if cls_of[t] == k], x, dur, turn, cmax, ub, y_vars)
@@ -116,7 +143,7 @@ def solve_pool(problem: MultiTripProblem, pool: TripPool, time_limit_s: float, s
     for t in range(n):
         model.add(cmax >= ends[t]).only_enforce_if(x[t])
     # every customer's trip ends no earlier than max(D, M) of the best trip serving it
-    earliest_end = [min(max(dur[t], rel[t]) for t in by_customer[c]) for c in covered]
+    earliest_end = [min(max(dur[t], rel[t]) for t in by_customer[c]) for c in covered if c not in other]
     model.add(cmax >= max(earliest_end, default=0))
     for k, cls in enumerate(problem.fleet):
         if used[k] is not None:
@@ -148,7 +175,7 @@ def solve_pool(problem: MultiTripProblem, pool: TripPool, time_limit_s: float, s
                 model.add_hint(starts[t], min(max(int(round(chosen[t].start_s * TIME_SCALE)), 0), max(lst[t], 0)))
     stages, optimal, bound, values = [], True, None, None
     n_obj = len(problem.objective)
-    if problem.objective[0] == "makespan" and n:
+    if problem.objective[0] == "makespan" and n and alternative is None:
         _work_cut(model, solver, x, dur, turn, cls_of, problem, 0.3 * time_limit_s)
     for k, name in enumerate(problem.objective):
         left = time_limit_s - (time.perf_counter() - t_start)
@@ -165,6 +192,8 @@ def solve_pool(problem: MultiTripProblem, pool: TripPool, time_limit_s: float, s
             bound = _unscale(name, solver.best_objective_bound, problem, n)
         optimal &= status == cp_model.OPTIMAL
         values = ([solver.boolean_value(v) for v in x], _starts(solver, y_vars, starts, timed, cls_of, dur, turn))
+        if alternative is not None:
+            alternative.capture(solver)
         model.add(exprs[name] <= int(round(solver.objective_value)))
         model.clear_hints()
         for t in range(n):

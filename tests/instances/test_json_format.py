@@ -12,8 +12,8 @@ from truckdrone.energy import Battery, Environment, get_model, preset
 from truckdrone.instances import examples_path, example_names, read_problem as read_any, read_solution as read_any_solution
 from truckdrone.instances.json_format import make_model, model_spec, problem_to_dict, read_problem, write_problem
 from truckdrone.instances.json_solution import read_solution, write_solution
-from truckdrone.instances.mfstsp import with_end_depot
-from truckdrone.instances.travel import distance_m, drone_legs, truck_times_s
+from truckdrone.routing.legs import with_end_depot
+from truckdrone.routing.legs import distance_m, drone_legs, truck_times_s
 from truckdrone.routing.evaluate import evaluate
 from truckdrone.routing.problem import DroneType, Problem, Rules, Uav
 from truckdrone.routing.solution import Solution, Sortie

@@ -1,8 +1,9 @@
-"""Travel data computed from node coordinates: truck times and drone legs.
+"""Travel data computed from node coordinates: distances, truck times and drone legs.
 
 Coordinates are planar (x, y) in m or geographic (lat, lon) in degrees.  All
 matrices are returned over the listed nodes 0..c; :func:`with_end_depot`
-(from :mod:`instances.mfstsp`) appends the end depot c + 1.
+appends the end depot c + 1.  Every reader, generator and the problem builder
+compute their legs here.
 """
 
 from __future__ import annotations
@@ -10,9 +11,34 @@ from __future__ import annotations
 import numpy as np
 
 from truckdrone.energy.specs import Drone
-from truckdrone.instances.mfstsp import haversine_m
 
 METRICS = ("euclidean", "manhattan")
+
+EARTH_RADIUS_M = 6_378_100.0
+"""Earth radius of the great-circle distance [m] (Murray & Raj's value)."""
+
+
+def haversine_m(lat1, lon1, lat2, lon2, earth_radius_m: float = EARTH_RADIUS_M) -> np.ndarray:
+    """Great-circle distance [m] between points given in degrees."""
+    p1, p2 = np.radians(lat1), np.radians(lat2)
+    dp = p2 - p1
+    dl = np.radians(lon2) - np.radians(lon1)
+    a = np.sin(dp / 2) ** 2 + np.cos(p1) * np.cos(p2) * np.sin(dl / 2) ** 2
+    return 2 * earth_radius_m * np.arcsin(np.sqrt(np.clip(a, 0.0, 1.0)))
+
+
+def with_end_depot(matrix: np.ndarray) -> np.ndarray:
+    """Append node c + 1 as a copy of the depot (row and column 0); a vector gets a copy of entry 0."""
+    matrix = np.asarray(matrix)
+    if matrix.ndim == 1:
+        return np.append(matrix, matrix[0])
+    n = matrix.shape[0]
+    out = np.empty((n + 1, n + 1), dtype=matrix.dtype)
+    out[:n, :n] = matrix
+    out[n, :n] = matrix[0]
+    out[:n, n] = matrix[:, 0]
+    out[n, n] = matrix[0, 0]
+    return out
 
 
 def distance_m(coords: np.ndarray, system: str = "xy", metric: str = "euclidean") -> np.ndarray:
@@ -42,7 +68,7 @@ def drone_legs(coords: np.ndarray, drone: Drone, system: str = "xy"):
     """Take-off, cruise, landing times [s] and horizontal distances [m] of every leg i → j.
 
     Take-off climbs to the cruise altitude at the take-off speed and turns up
-    to 180° at the yaw rate (as Murray & Raj, ``specs/mfstsp.md`` §2.2);
+    to 180° at the yaw rate (as Murray & Raj, ``docs/formats.md`` §"Drone leg times");
     cruise covers the straight-line distance at the cruise speed; landing
     descends at the landing speed.  A leg between two nodes at the same place
     takes no time.

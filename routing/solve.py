@@ -1,0 +1,93 @@
+"""One entry point for every problem: :func:`solve` picks the solver the fleet needs.
+
+=====================  ==========================================  ===============================================
+fleet                  heuristic                                   exact
+=====================  ==========================================  ===============================================
+truck (+ carried)      ALNS (:func:`truckdrone.routing.fstsp.solve`)  DP / CP-SAT (:mod:`truckdrone.routing.fstsp.exact`)
+based drones only      multi-trip local search                     trip enumeration + CP-SAT set partitioning
+truck + based drones   partition search (:mod:`~.pdstsp`)           joint CP-SAT (truck without carried drones)
+=====================  ==========================================  ===============================================
+
+Every returned plan is re-checked by :func:`truckdrone.routing.evaluate.evaluate`.
+"""
+
+from __future__ import annotations
+
+import math
+
+from truckdrone.energy.errors import InputError
+from truckdrone.routing import pdstsp
+from truckdrone.routing.evaluate import evaluate
+from truckdrone.routing.fstsp import solve as solve_truck
+from truckdrone.routing.fstsp.exact import solve_exact as solve_truck_exact
+from truckdrone.routing.multitrip import solve as solve_trips
+from truckdrone.routing.problem import Problem
+from truckdrone.routing.result import Result
+from truckdrone.routing.solution import Solution
+from truckdrone.routing.stop import MaxRuntime, StoppingCriterion
+from truckdrone.routing.views import based_part, lift_trips
+
+METHODS = ("heuristic", "exact")
+
+
+def solve(problem: Problem, stop: StoppingCriterion | None = None, method: str = "heuristic", seed: int = 0,
+          initial: Solution | None = None, progress=None) -> Result:
+    """Plan ``problem`` and return the best plan found with its evaluation.
+
+    Parameters
+    ----------
+    problem : Problem
+        Any fleet: a truck with or without carried drones, based drones, or both.
+    stop : StoppingCriterion, optional
+        When to stop (default ``MaxRuntime(10)``).  It bounds every method; the
+        exact methods and the multi-trip heuristic need one with a clock
+        (:class:`~truckdrone.routing.stop.MaxRuntime`), the truck heuristic
+        is deterministic under :class:`~truckdrone.routing.stop.MaxIterations`.
+    method : {"heuristic", "exact"}
+        ``"exact"`` proves optimality where the time allows (status ``"optimal"``).
+    seed : int
+        Seed of the random choices.
+    initial : Solution, optional
+        A plan of the truck and its carried drones to start from (truck problems only).
+    progress : callable, optional
+        Called with a :class:`truckdrone.routing.fstsp.Progress` each time the
+        truck heuristic's best plan improves.
+
+    Returns
+    -------
+    Result
+    """
+    stop = MaxRuntime(10) if stop is None else stop
+    if not isinstance(stop, StoppingCriterion):
+        raise InputError(f"stop: expected a stopping criterion such as MaxRuntime(10), got {stop!r}")
+    if method not in METHODS:
+        raise InputError(f"method: expected one of {', '.join(METHODS)}, got {method!r}")
+    if initial is not None and problem.based:
+        raise InputError("initial: a starting plan is taken for problems without based drones only")
+    clock = stop.remaining_s()
+    needs_clock = method == "exact" or not problem.has_truck
+    if needs_clock and not math.isfinite(clock):
+        raise InputError(f"stop: method {method} on this problem needs a time limit, e.g. MaxRuntime(30)")
+    kind = problem.kind
+    if kind == "multitrip":
+        return _solve_based(problem, method, clock, seed)
+    if kind == "pdstsp":
+        if method == "exact":
+            return pdstsp.solve_exact(problem, clock, seed)
+        return pdstsp.solve_heuristic(problem, stop, seed)
+    if method == "exact":
+        return solve_truck_exact(problem, time_limit_s=clock, warm_start=initial, seed=seed)
+    return solve_truck(problem, stop=stop, seed=seed, initial=initial, progress=progress)
+
+
+def _solve_based(problem: Problem, method: str, time_limit_s: float, seed: int) -> Result:
+    """Based drones only: the multi-trip solvers on the drones' view, the plan lifted back and re-evaluated."""
+    eligible = [c for c in problem.customers if problem.drone_eligible[c]]
+    part = based_part(problem, eligible)
+    res = solve_trips(part.problem, method, time_limit_s=time_limit_s, seed=seed)
+    if res.solution is None:
+        return Result(None, None, res.status, math.inf, res.bound_s, res.runtime_s, res.statistics)
+    solution = Solution(trips=lift_trips(part, res.solution.trips))
+    ev = evaluate(problem, solution)
+    status = res.status if ev.feasible else "infeasible"
+    return Result(solution, ev, status, ev.makespan_s, res.bound_s, res.runtime_s, res.statistics)
