@@ -1,0 +1,134 @@
+"""The exact solver on Agatz, Bouman & Schmidt's TSP-D instances against their published optima.
+
+Cases
+-----
+Every instance of the ``agatz_tspd`` data folder (``uniform``, ``singlecenter``,
+``doublecenter``; drone factor α = 1/2 and the ``alpha_1`` / ``alpha_3``
+variants) with n = 5..9 nodes, and the uniform α = 1/2 instances with
+n = 10..17, read by :mod:`instances.agatz` (TSP-D rules, one drone, no
+range limit).  Each runs :func:`routing.fstsp.exact.solve_exact` once; the
+plan is re-evaluated by :func:`routing.evaluate.evaluate`.  The reference is
+the ``Total cost`` of the instance's ``solutions/*-DP.txt`` file (Bouman et
+al.'s dynamic programme, optimal); an instance without one has no reference.
+
+Columns of ``tspd_exact.csv``: instance, nodes, status, objective and bound
+[s], run time [s], the published optimum [s], the relative difference
+(ours − published) / published, and whether the published plan uses a
+round trip (the drone returning to the stop it left) or has the truck reach
+a node twice, plans the exact solver's sortie model does not generate.
+
+    python -m truckdrone.benchmarks.tspd_exact --data DIR/agatz_tspd --time-limit 60 --out benchmarks/out/tspd
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import re
+import sys
+from pathlib import Path
+
+from truckdrone.instances import agatz
+from truckdrone.routing.evaluate import evaluate
+from truckdrone.routing.fstsp.exact import solve_exact
+
+MATCH_REL = 1e-6
+"""Relative difference within which our objective equals the published optimum."""
+
+SETS = ("uniform", "singlecenter", "doublecenter")
+_NAME = re.compile(r"^(?P<set>[a-z]+)-(alpha_(?P<alpha>\d)-)?(?P<id>\d+)-n(?P<n>\d+)$")
+
+
+def cases(root: Path) -> list[Path]:
+    """Instance files of the study, in a stable order (set, nodes, name)."""
+    out = []
+    for family in SETS:
+        for path in sorted((root / family).glob("*.txt")):
+            m = _NAME.match(path.stem)
+            if not m:
+                continue
+            n, alpha = int(m.group("n")), m.group("alpha")
+            if 5 <= n <= 9 or (family == "uniform" and alpha is None and 10 <= n <= 17):
+                out.append(path)
+    return sorted(out, key=lambda p: (int(_NAME.match(p.stem).group("n")), p.stem))
+
+
+def reference(path: Path) -> tuple[float | None, bool]:
+    """The published optimum [s] of an instance and whether its plan has round trips or revisits."""
+    sol = path.parent / "solutions" / f"{path.stem}-DP.txt"
+    if not sol.is_file():
+        return None, False
+    record = agatz.read_solution(sol, agatz.read_instance(path).n_nodes)
+    special = bool(record.revisited) or any(i == k for i, _, k in record.sorties)
+    return record.total_cost_s, special
+
+
+def run_case(path: Path, time_limit_s: float) -> dict:
+    """Solve one instance and compare with its published optimum."""
+    problem = agatz.read_problem(path)
+    result = solve_exact(problem, time_limit_s=time_limit_s)
+    ev = evaluate(problem, result.solution) if result.solution is not None else None
+    published, special = reference(path)
+    objective = ev.makespan_s if ev is not None else float("inf")
+    rel = (objective - published) / published if published else None
+    return {"instance": path.stem, "nodes": problem.n_customers + 1, "status": result.status,
+            "objective_s": objective, "bound_s": result.bound_s, "runtime_s": result.runtime_s,
+            "feasible": bool(ev is not None and ev.feasible), "published_s": published, "rel_diff": rel,
+            "published_special": special}
+
+
+def summary(rows: list[dict]) -> str:
+    """A Markdown summary: per node count, proven runs, matches of the published optimum, times."""
+    lines = ["| nodes | runs | proven | = published | worse | better | median s | max s |",
+             "|---|---|---|---|---|---|---|---|"]
+    for n in sorted({r["nodes"] for r in rows}):
+        group = [r for r in rows if r["nodes"] == n]
+        ref = [r for r in group if r["rel_diff"] is not None]
+        times = sorted(r["runtime_s"] for r in group)
+        lines.append(f"| {n} | {len(group)} | {sum(r['status'] == 'optimal' for r in group)} | "
+                     f"{sum(abs(r['rel_diff']) <= MATCH_REL for r in ref)} | "
+                     f"{sum(r['rel_diff'] > MATCH_REL for r in ref)} | {sum(r['rel_diff'] < -MATCH_REL for r in ref)} | "
+                     f"{times[len(times) // 2]:.2f} | {times[-1]:.2f} |")
+    return "\n".join(lines) + "\n"
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m truckdrone.benchmarks.tspd_exact", description=__doc__.split("\n")[0])
+    parser.add_argument("--data", type=Path, required=True, help="the agatz_tspd folder")
+    parser.add_argument("--time-limit", type=float, default=60.0, help="per instance [s]")
+    parser.add_argument("--out", type=Path, default=Path("benchmarks/out/tspd"))
+    parser.add_argument("--max-nodes", type=int, default=17)
+    args = parser.parse_args(argv)
+    args.out.mkdir(parents=True, exist_ok=True)
+    csv_path = args.out / "tspd_exact.csv"
+    done = {}
+    if csv_path.is_file():
+        with open(csv_path, newline="") as fh:
+            for row in csv.DictReader(fh):
+                done[row["instance"]] = row
+    rows = []
+    for path in cases(args.data):
+        if int(_NAME.match(path.stem).group("n")) > args.max_nodes:
+            continue
+        if path.stem in done:
+            r = done[path.stem]
+            rows.append({**r, "nodes": int(r["nodes"]), "runtime_s": float(r["runtime_s"]),
+                         "rel_diff": float(r["rel_diff"]) if r["rel_diff"] not in ("", "None") else None})
+            continue
+        row = run_case(path, args.time_limit)
+        rows.append(row)
+        new = not csv_path.is_file()
+        with open(csv_path, "a", newline="") as fh:
+            writer = csv.DictWriter(fh, fieldnames=list(row))
+            if new:
+                writer.writeheader()
+            writer.writerow(row)
+        print(f"{row['instance']}: {row['status']} {row['objective_s']:.6f} s (published {row['published_s']}) "
+              f"in {row['runtime_s']:.2f} s", file=sys.stderr)
+    (args.out / "tspd_exact.md").write_text(summary(rows))
+    print(summary(rows))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
