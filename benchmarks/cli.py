@@ -1,8 +1,10 @@
-"""Command-line plumbing shared by the benchmark modules (``python -m benchmarks.<name>``).
+"""Command-line plumbing shared by the benchmark modules (``python -m truckdrone.benchmarks.<name>``).
 
 Every benchmark module has ``run(out_dir, quick=False, workers=1,
 executor="local", scheduler=None, **kw) -> dict`` and ``main(argv) -> int``;
-``main`` is :func:`benchmark_main` with the module's ``run``.
+``main`` is :func:`benchmark_main` with the module's ``run``.  A benchmark
+that reads peer data passes ``--data`` (:mod:`benchmarks.data`) to its
+``run`` through ``extra``.
 """
 
 from __future__ import annotations
@@ -12,12 +14,13 @@ import json
 import sys
 from typing import Callable
 
+from truckdrone.benchmarks.data import add_data_argument
 from truckdrone.energy.errors import InputError
 from truckdrone.benchmarks.sweep import EXECUTORS, SweepError
 
 
 def add_run_arguments(parser: argparse.ArgumentParser, default_out: str) -> None:
-    """The options every benchmark takes: --quick, --out, --workers, --executor, --scheduler, --json."""
+    """The options every benchmark takes: --quick, --out, --workers, --executor, --scheduler, --data, --json."""
     parser.add_argument("--quick", action="store_true", help="a representative subset (minutes, not hours)")
     parser.add_argument("--out", default=default_out, help=f"output folder (default {default_out})")
     parser.add_argument("--workers", type=int, default=1, help="worker processes (default 1: in this process)")
@@ -25,6 +28,7 @@ def add_run_arguments(parser: argparse.ArgumentParser, default_out: str) -> None
                         help="local process pool or a Dask cluster (default local)")
     parser.add_argument("--scheduler", default=None,
                         help="Dask scheduler address (with --executor dask; default: a LocalCluster)")
+    add_data_argument(parser)
     parser.add_argument("--json", action="store_true", help="print the summary as JSON")
 
 

@@ -21,6 +21,7 @@ import time
 
 import numpy as np
 
+from truckdrone.benchmarks.data import add_data_argument
 from truckdrone.energy import get_model, preset
 from truckdrone.energy.cache import CachedModel
 from truckdrone.energy.profile import FlightProfile, SegmentKind
@@ -131,6 +132,7 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="100 000 sorties instead of 1 000 000")
     parser.add_argument("--json", action="store_true", help="print the figures as JSON")
+    add_data_argument(parser)
     args = parser.parse_args(argv)
     result = run(args.quick)
     if args.json:

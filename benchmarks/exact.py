@@ -3,12 +3,12 @@
 Cases
 -----
 * ``mfstsp``: every 8-customer IP run of ``performance_summary_archive.csv``
-  whose problem folder is in ``../shared/data/mfstsp/Problems`` (4 vehicle
+  whose problem folder is in ``mfstsp/Problems`` of the data folder (4 vehicle
   types × 1–4 UAVs; Etype 1, both rule flags True, as archived).  Compared
   with the archived Gurobi objective, bound, run time and ``isOptimal``, and
   with the archived solution re-timed by our evaluator.
-* ``murray-chu``: every row of ``../shared/data/murray_chu_fstsp/
-  reference_optima.csv`` (24 instances × endurance 20, 40 min × readings
+* ``murray-chu``: every row of ``murray_chu_fstsp/reference_optima.csv``
+  of the data folder (24 instances × endurance 20, 40 min × readings
   MC, FM, PO of :meth:`routing.problem.Rules.murray_chu`), compared with the
   listed optimum.
 
@@ -21,10 +21,14 @@ within 0.01 % of the archived one; on the others match or beat the archived
 incumbent (within the 0.02 s by which archived schedules overlap serialised
 operations, ``docs/rules.md`` §"Archived schedules and tolerances"); median of our time / Gurobi's ≤ 0.1.
 
-Writes ``exact.csv`` (resumable) and ``exact.md`` into ``--out``.
+The data folder (``--data DIR`` or ``TRUCKDRONE_DATA``, :mod:`benchmarks.data`)
+holds ``mfstsp/`` and ``murray_chu_fstsp/``; a family whose set is missing
+is left out with a note, both missing is an error; ``--quick`` takes a
+missing set from the packaged sample.  Writes ``exact.csv`` (resumable) and
+``exact.md`` into ``--out``.
 
-    python -m benchmarks.exact --quick
-    python -m benchmarks.exact --time-limit 600 --out benchmarks/out/exact
+    python -m truckdrone.benchmarks.exact --quick
+    python -m truckdrone.benchmarks.exact --data DIR --time-limit 600 --out benchmarks/out/exact
 """
 
 from __future__ import annotations
@@ -32,13 +36,12 @@ from __future__ import annotations
 import csv
 import json
 import math
-import os
 from pathlib import Path
 
 import pandas as pd
 
 from truckdrone.benchmarks.cli import benchmark_main
-from truckdrone.benchmarks.problems import data_dir
+from truckdrone.benchmarks.data import locate, missing, note
 from truckdrone.benchmarks.sweep import run_sweep
 from truckdrone.energy.errors import InputError
 from truckdrone.instances import mfstsp, murray_chu
@@ -55,35 +58,31 @@ PROOF_REL = 1e-4
 
 QUICK_PROBLEMS = ("20170608T121355407419", "20170608T121944818056")
 QUICK_MURRAY_CHU = ("20140810T123437v7", "20140810T123440v6")
-
-
-def murray_chu_dir(path=None) -> Path:
-    """The Murray & Chu data folder (holding ``reference_optima.csv``)."""
-    if path is None:
-        path = os.environ.get("TRUCKDRONE_MURRAY_CHU_DATA") or \
-            Path(__file__).resolve().parents[2] / "shared/data/murray_chu_fstsp"
-    path = Path(path)
-    if not (path / "reference_optima.csv").is_file():
-        raise InputError(f"{path}: no reference_optima.csv of the Murray & Chu instances "
-                         "(give --murray-chu DIR or set TRUCKDRONE_MURRAY_CHU_DATA)")
-    return path
+FAMILIES = {"mfstsp": "mfstsp", "murray-chu": "murray_chu_fstsp"}
+"""Case family → its set folder in the data folder (:data:`benchmarks.data.SETS`)."""
 
 
 def _flag(text: str) -> bool:
     return text.strip() == "True"
 
 
-def mfstsp_cases(data=None, quick: bool = False, time_limit_s: float = 600.0) -> list[dict]:
-    """One case per archived 8-customer IP run whose problem folder is present."""
-    root = data_dir(data)
+def mfstsp_cases(folder, quick: bool = False, time_limit_s: float = 600.0) -> list[dict]:
+    """One case per archived 8-customer IP run of the ``mfstsp/`` set ``folder``.
+
+    Runs whose problem folder is absent are left out with a note on stderr.
+    """
+    root = Path(folder)
     present = {p.name for p in (root / "Problems").iterdir() if mfstsp.is_problem_folder(p)}
-    out = []
+    out, absent = [], set()
     with open(root / "performance_summary_archive.csv", newline="") as fh:
         for row in csv.DictReader(fh):
             row = {k.strip(): v.strip() for k, v in row.items()}
-            if row["problemType"] != "1" or row["problemName"] not in present or row["numCustomers"] != "8":
+            if row["problemType"] != "1" or row["numCustomers"] != "8":
                 continue
             if quick and (row["problemName"] not in QUICK_PROBLEMS or row["numUAVs"] not in ("1", "4")):
+                continue
+            if row["problemName"] not in present:
+                absent.add(row["problemName"])
                 continue
             name, veh, k = row["problemName"], int(row["vehicleFileID"]), int(row["numUAVs"])
             out.append({"case_id": f"mfstsp/{name}/{veh}/{k}", "family": "mfstsp", "instance": name,
@@ -91,16 +90,25 @@ def mfstsp_cases(data=None, quick: bool = False, time_limit_s: float = 600.0) ->
                         "time_limit_s": float(time_limit_s), "ref_objective_s": float(row["ofv"]),
                         "ref_bound_s": float(row["bestBound"]), "ref_time_s": float(row["totalTime"]),
                         "ref_optimal": _flag(row["isOptimal"]), "data": str(root)})
+    if absent:
+        note(f"{root / 'Problems'}: no folder of the archived problem(s) {', '.join(sorted(absent))}; "
+             "their runs are left out")
     return out
 
 
-def murray_chu_cases(data=None, quick: bool = False, time_limit_s: float = 600.0) -> list[dict]:
-    """One case per row of ``reference_optima.csv`` (objective in minutes → s)."""
-    root = murray_chu_dir(data)
-    out = []
+def murray_chu_cases(folder, quick: bool = False, time_limit_s: float = 600.0) -> list[dict]:
+    """One case per row of ``reference_optima.csv`` of the ``murray_chu_fstsp/`` set ``folder`` (minutes → s).
+
+    Rows whose instance folder is absent are left out with a note on stderr.
+    """
+    root = Path(folder)
+    out, absent = [], set()
     with open(root / "reference_optima.csv", newline="") as fh:
         for row in csv.DictReader(fh):
             if quick and row["instance"] not in QUICK_MURRAY_CHU:
+                continue
+            if not (root / row["instance"]).is_dir():
+                absent.add(row["instance"])
                 continue
             e = float(row["endurance_min"])
             out.append({"case_id": f"murray-chu/{row['instance']}/{e:g}/{row['rules']}", "family": "murray-chu",
@@ -109,6 +117,8 @@ def murray_chu_cases(data=None, quick: bool = False, time_limit_s: float = 600.0
                         "ref_objective_s": float(row["objective_min"]) * 60.0,
                         "ref_bound_s": float(row["objective_min"]) * 60.0, "ref_time_s": math.nan,
                         "ref_optimal": True, "data": str(root)})
+    if absent:
+        note(f"{root}: no folder of the instance(s) {', '.join(sorted(absent))}; their rows are left out")
     return out
 
 
@@ -259,21 +269,31 @@ def write_report(frame: pd.DataFrame, summary: dict, path: Path) -> Path:
 
 
 def run(out_dir, quick: bool = False, workers: int = 1, executor: str = "local", scheduler: str | None = None,
-        progress: bool = True, time_limit_s: float | None = None, data=None, murray_chu_data=None,
+        progress: bool = True, time_limit_s: float | None = None, data=None,
         families=("mfstsp", "murray-chu")) -> dict:
     """Run the cases, validate, write ``exact.csv`` and ``exact.md``; return the summary.
 
     ``time_limit_s`` per run (default 600 s, quick 60 s).  ``workers > 1``
     runs cases side by side, which slows each (CP-SAT uses every CPU).
+    ``data``: the data folder (module docstring).
     """
+    unknown = [f for f in families if f not in FAMILIES]
+    if unknown:
+        raise InputError(f"families: expected mfstsp and/or murray-chu, got {', '.join(unknown)}")
+    folders = {f: locate(FAMILIES[f], data, quick) for f in families}
+    if not any(folders.values()):
+        raise InputError(missing([FAMILIES[f] for f in families], data))
+    for family, folder in folders.items():
+        if folder is None:
+            note(f"{missing([FAMILIES[family]], data)}; the {family} cases are left out")
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     limit = float(time_limit_s or (60.0 if quick else 600.0))
     cases = []
-    if "mfstsp" in families:
-        cases += mfstsp_cases(data, quick, limit)
-    if "murray-chu" in families:
-        cases += murray_chu_cases(murray_chu_data, quick, limit)
+    if folders.get("mfstsp"):
+        cases += mfstsp_cases(folders["mfstsp"], quick, limit)
+    if folders.get("murray-chu"):
+        cases += murray_chu_cases(folders["murray-chu"], quick, limit)
     if not cases:
         raise InputError(f"no cases for families {families}")
     frame = run_sweep(pd.DataFrame(cases), task, out_dir / "exact.csv", validate=validate, workers=workers,
@@ -285,14 +305,11 @@ def run(out_dir, quick: bool = False, workers: int = 1, executor: str = "local",
 
 def _extend(parser) -> None:
     parser.add_argument("--time-limit", type=float, default=None, help="seconds per run (default 600, quick 60)")
-    parser.add_argument("--data", default=None, help="mFSTSP data folder (holding Problems/)")
-    parser.add_argument("--murray-chu", default=None, help="Murray & Chu data folder (holding reference_optima.csv)")
     parser.add_argument("--families", default="mfstsp,murray-chu", help="mfstsp, murray-chu or both (comma-separated)")
 
 
 def _extra(args) -> dict:
-    return {"time_limit_s": args.time_limit, "data": args.data, "murray_chu_data": args.murray_chu,
-            "families": tuple(args.families.split(","))}
+    return {"time_limit_s": args.time_limit, "data": args.data, "families": tuple(args.families.split(","))}
 
 
 def main(argv=None) -> int:

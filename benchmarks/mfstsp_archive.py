@@ -1,15 +1,17 @@
 """Our FSTSP/mFSTSP solver on Murray & Raj's (2020) problems against their archived results.
 
-For each problem of ``../shared/data/mfstsp/Problems``, vehicle type and UAV
-count: our makespan (checked by :func:`routing.evaluate.evaluate`), the
+For each problem of ``mfstsp/Problems`` in the data folder (``--data DIR`` or
+``TRUCKDRONE_DATA``, :mod:`benchmarks.data`; ``--quick`` without it: the
+packaged sample), vehicle type and UAV count: our makespan (checked by :func:`routing.evaluate.evaluate`), the
 archived IP objective (8 customers; Gurobi, 3600 s) and heuristic objective
 (``performance_summary_archive.csv``), the gaps, our run time and the number
 of drone customers.  Writes ``mfstsp_archive.csv`` and ``mfstsp_archive.md``
-(per-run table and per-(size, vehicle, UAVs) summary) into ``--out``.
+(per-run table and per-(size, vehicle, UAVs) summary) into ``--out``.  A size
+with no problem in the data is left out with a note on stderr.
 
-    python -m benchmarks.mfstsp_archive --quick
-    python -m benchmarks.mfstsp_archive --sizes 25,50,100 --vehicles 101,104 --uavs 1,2,3,4 --time-limit 30
-    python -m benchmarks.mfstsp_archive --sizes 25,50,100 --bound 60
+    python -m truckdrone.benchmarks.mfstsp_archive --quick
+    python -m truckdrone.benchmarks.mfstsp_archive --data DIR --sizes 25,50,100 --vehicles 101,104 --time-limit 30
+    python -m truckdrone.benchmarks.mfstsp_archive --data DIR --sizes 25,50,100 --bound 60
 
 ``--bound S`` adds the lower bound of :func:`routing.fstsp.bound.truck_work_bound`
 to each run: how far below the archived heuristic any plan can be at all.
@@ -22,12 +24,15 @@ import csv
 import math
 import os
 import statistics
+import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
-DATA = Path(__file__).resolve().parents[2] / "shared" / "data" / "mfstsp"
+from truckdrone.benchmarks.data import add_data_argument, note, require
+from truckdrone.energy.errors import InputError
+
 DEFAULT_TIME_LIMIT_S = {8: 2.0, 10: 2.0, 25: 10.0, 50: 25.0, 100: 45.0}
 """Search time per run by number of customers [s] (model building and the final evaluation come on top)."""
 
@@ -114,10 +119,11 @@ def _solve_one(args) -> Run:
 
 
 def run(sizes=(8, 10, 25, 50, 100), vehicles=(101, 102, 103, 104), uavs=(1, 2, 3, 4), time_limit_s=None,
-        out: Path | None = None, quick: bool = False, data: Path = DATA, workers: int = 2, seed: int = 0,
+        out: Path | None = None, quick: bool = False, data=None, workers: int = 2, seed: int = 0,
         max_problems: int | None = None, bound_time_limit_s: float = 0.0) -> list[Run]:
     """Run the benchmark; returns the runs and writes the CSV and markdown files to ``out`` (if given).
 
+    ``data``: the data folder holding ``mfstsp/`` (:func:`benchmarks.data.require`).
     ``quick``: 3 problems per size, vehicles 101 and 104, time limits a fifth of the default.
     ``time_limit_s``: search time of every run [s] (default :data:`DEFAULT_TIME_LIMIT_S` by size).
     ``bound_time_limit_s``: if positive, each run also gets the lower bound of
@@ -125,8 +131,17 @@ def run(sizes=(8, 10, 25, 50, 100), vehicles=(101, 102, 103, 104), uavs=(1, 2, 3
     seconds, not counted in the run time): ``attainable_pct`` is the bound's
     gap to the archived heuristic, the best gap any plan can have.
     """
-    archive = read_archive(data / "performance_summary_archive.csv")
-    by_size = problems_by_size(data / "Problems")
+    if workers < 1:
+        raise InputError(f"--workers: expected a positive integer, got {workers}")
+    folder = require("mfstsp", data, quick)
+    archive = read_archive(folder / "performance_summary_archive.csv")
+    by_size = problems_by_size(folder / "Problems")
+    absent = [size for size in sizes if size not in by_size]
+    if len(absent) == len(sizes):
+        raise InputError(f"{folder / 'Problems'}: no problem with {' or '.join(map(str, sizes))} customers")
+    if absent:
+        note(f"{folder / 'Problems'}: no problem with {' or '.join(map(str, absent))} customers; "
+             "those sizes are left out")
     if quick:
         max_problems = max_problems or 3
         vehicles = [v for v in vehicles if v in (101, 104)] or list(vehicles)[:1]
@@ -225,8 +240,8 @@ def _ints(text: str) -> list[int]:
     return [int(x) for x in text.split(",") if x.strip()]
 
 
-def main(argv=None) -> None:
-    ap = argparse.ArgumentParser(prog="python -m benchmarks.mfstsp_archive", description=__doc__.split("\n")[0])
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--quick", action="store_true", help="3 problems per size, vehicles 101 and 104, short runs")
     ap.add_argument("--sizes", type=_ints, default=[8, 10, 25, 50, 100])
     ap.add_argument("--vehicles", type=_ints, default=[101, 102, 103, 104])
@@ -235,15 +250,20 @@ def main(argv=None) -> None:
     ap.add_argument("--problems", type=int, default=None, help="at most this many problems per size")
     ap.add_argument("--workers", type=int, default=min(2, os.cpu_count() or 1))
     ap.add_argument("--seed", type=int, default=0)
-    ap.add_argument("--data", type=Path, default=DATA)
+    add_data_argument(ap)
     ap.add_argument("--out", type=Path, default=Path("benchmarks/out/mfstsp-archive"))
     ap.add_argument("--bound", type=float, default=0.0, metavar="S",
                     help="also compute the lower bound of routing.fstsp.bound per run, CP-SAT limited to S seconds")
     args = ap.parse_args(argv)
-    run(args.sizes, args.vehicles, args.uavs, args.time_limit, args.out, args.quick, args.data,
-        args.workers, args.seed, args.problems, args.bound)
+    try:
+        run(args.sizes, args.vehicles, args.uavs, args.time_limit, args.out, args.quick, args.data,
+            args.workers, args.seed, args.problems, args.bound)
+    except InputError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
     print((args.out / "mfstsp_archive.md").read_text().split("## Runs")[0])
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

@@ -38,7 +38,8 @@ import numpy as np
 import pandas as pd
 
 from truckdrone.benchmarks.cli import benchmark_main
-from truckdrone.benchmarks.problems import data_dir, mfstsp_problem_names, problem_under
+from truckdrone.benchmarks.data import require
+from truckdrone.benchmarks.problems import mfstsp_problem_names, problem_under
 from truckdrone.benchmarks.route_report import plot_all, summarise, write_report
 from truckdrone.benchmarks.sweep import run_sweep
 from truckdrone.energy.errors import InputError
@@ -71,7 +72,7 @@ def cases(problems, vehicles=(101,), n_uavs=(1, 2), plan_models=MODELS, eval_mod
         The search stops at whichever comes first.
     seed : int
     data : str, optional
-        mFSTSP data folder.
+        The ``mfstsp/`` set folder of the ``mfstsp`` problems.
     """
     if planner not in PLANNERS:
         raise InputError(f"planner: expected one of {', '.join(PLANNERS)}, got {planner!r}")
@@ -117,7 +118,7 @@ def plan(params: dict) -> tuple[Solution | None, float, str]:
     if params["planner"] == "archive":
         if params["source"] != "mfstsp":
             raise InputError("planner archive: only the mfstsp problems have archived solutions")
-        path = (data_dir(params["data"] or None) / "Problems" / params["problem"] /
+        path = (Path(params["data"]) / "Problems" / params["problem"] /
                 f"tbl_solutions_{params['vehicles']}_{params['n_uavs']}_Heuristic.csv")
         archived = read_solution(path)
         return archived.solution, float(archived.objective_s), "archived"
@@ -220,9 +221,10 @@ def validate(params: dict, rows: list[dict]) -> None:
 
 
 # --- run -------------------------------------------------------------------------------------------
-def default_problems(quick: bool, data=None, generated: int = 0) -> list[tuple[str, str]]:
-    """The 10- and 25-customer mFSTSP problems (quick: two of each), plus ``generated`` random 25-customer ones."""
-    names = mfstsp_problem_names((10, 25), data, per_size=2 if quick else None)
+def default_problems(quick: bool, folder, generated: int = 0) -> list[tuple[str, str]]:
+    """The 10- and 25-customer problems of the ``mfstsp/`` folder (quick: two of each), plus ``generated``
+    random 25-customer ones."""
+    names = mfstsp_problem_names((10, 25), folder, per_size=2 if quick else None)
     out = [("mfstsp", n) for n in names]
     out += [("generated", f"gen-25-{s}") for s in range(generated)]
     return out
@@ -236,18 +238,23 @@ def run(out_dir, quick: bool = False, workers: int = 1, executor: str = "local",
 
     Defaults: every 10- and 25-customer mFSTSP problem and 2 generated ones,
     vehicle file 101 with 1 and 2 drones, 500 iterations or 15 s per plan.
-    ``quick``: two problems of each size, 300 iterations or 8 s.
+    ``quick``: two problems of each size, 300 iterations or 8 s.  ``data``:
+    the data folder holding ``mfstsp/`` (:mod:`benchmarks.data`; quick: the
+    packaged sample when absent), read only when a problem is an ``mfstsp`` one.
     """
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
+    folder = None
+    if problems is None or any(source == "mfstsp" for source, _ in problems):
+        folder = require("mfstsp", data, quick)
     if problems is None:
-        problems = default_problems(quick, data, (0 if quick else 2) if generated is None else generated)
+        problems = default_problems(quick, folder, (0 if quick else 2) if generated is None else generated)
     vehicles = vehicles or (101,)
     n_uavs = n_uavs or (1, 2)
     iterations = iterations or (300 if quick else 500)
     time_limit_s = time_limit_s or (8.0 if quick else 15.0)
     eval_models = tuple(eval_models) + (() if REFERENCE in eval_models else (REFERENCE,))
-    table = cases(problems, vehicles, n_uavs, plan_models, eval_models, planner, iterations, time_limit_s, seed, data)
+    table = cases(problems, vehicles, n_uavs, plan_models, eval_models, planner, iterations, time_limit_s, seed, folder)
     frame = run_sweep(table, task, out_dir / "model_routes.csv", validate=validate, workers=workers,
                       executor=executor, scheduler=scheduler, progress=progress, desc="model-routes")
     summary = summarise(frame, REFERENCE, list(MODELS) + list(plan_models) + list(eval_models))
@@ -270,7 +277,6 @@ def _extend(parser) -> None:
     parser.add_argument("--iterations", type=int, default=None)
     parser.add_argument("--time-limit", type=float, default=None, help="seconds per plan")
     parser.add_argument("--generated", type=int, default=None, help="number of generated 25-customer problems")
-    parser.add_argument("--data", default=None, help="mFSTSP data folder (holding Problems/)")
     parser.add_argument("--seed", type=int, default=0)
 
 

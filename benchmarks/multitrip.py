@@ -10,6 +10,11 @@ Cases
 * Murray & Raj (2020) folders as drone-only instances under their nonlinear
   and linear models.
 
+The Cheng and Murray & Raj files come from ``cheng_drp_a/`` and ``mfstsp/``
+of the data folder (``--data DIR`` or ``TRUCKDRONE_DATA``,
+:mod:`benchmarks.data`); a missing set or file is left out with a note on
+stderr, and ``--quick`` takes a missing set from the packaged sample.
+
 For each case the CSV has fleet size, drones used, trips per drone, parcels
 per trip, makespan, energy, status and bound; and the *energy-relaxed*
 comparison: OR-Tools routing alone (:func:`routing.multitrip.relaxed.relaxed_routes`,
@@ -23,7 +28,7 @@ and a feasibility matrix in the report).  A separate table measures trip energy 
 per second (:func:`routing.multitrip.trips.evaluate_trips` on batches of
 random three-customer trips).
 
-``python -m benchmarks.multitrip [--quick] [--out DIR]`` writes
+``python -m truckdrone.benchmarks.multitrip [--quick] [--out DIR] [--data DIR] [--time-limit S]`` writes
 ``multitrip.csv``, ``multitrip_cross.csv``, ``multitrip_checks.csv``, ``multitrip.md`` and
 ``multitrip_makespan.png``; finished cases are skipped on a re-run.
 """
@@ -39,14 +44,13 @@ import numpy as np
 import pandas as pd
 
 from truckdrone.benchmarks.cli import benchmark_main
+from truckdrone.benchmarks.data import locate, missing, note
 from truckdrone.benchmarks.multitrip_cross import cross_evaluate, cross_frame, report_lines
 from truckdrone.benchmarks.pyvrp_relaxed import pyvrp_available, pyvrp_row
 from truckdrone.benchmarks.sweep import run_sweep
 
 MODELS = ("rh", "linear", "ld", "r3", "liu", "mfstsp-nonlinear", "tseng", "fixed-range")
 """Energy models every generated instance is solved under."""
-
-SHARED = Path(__file__).resolve().parents[2] / "shared" / "data"
 
 GENERATED = ((20, 3, "exact"), (50, 4, "heuristic"), (100, 5, "heuristic"))
 CHENG = (("Set_A1_Cust_10_1", "exact"), ("Set_A1_Cust_20_1", "exact"), ("Set_A2_Cust_20_1", "exact"),
@@ -117,9 +121,13 @@ def validate(params: dict, rows: list[dict]) -> None:
             raise AssertionError(f"{params['case_id']}: the evaluator rejected the plan")
 
 
-def cases(quick: bool) -> pd.DataFrame:
-    """The case table."""
-    limit = 10.0 if quick else 60.0
+def cases(quick: bool, data=None, time_limit_s: float | None = None) -> pd.DataFrame:
+    """The case table: generated cases, then those of the Cheng and Murray & Raj files present.
+
+    ``data``: the data folder (:mod:`benchmarks.data`).  ``time_limit_s`` per
+    solver run (default 60 s, quick 10 s).
+    """
+    limit = float(time_limit_s or (10.0 if quick else 60.0))
     rows = []
     gen = GENERATED[:1] + GENERATED[2:] if quick else GENERATED
     models = ("rh", "mfstsp-nonlinear", "fixed-range") if quick else MODELS
@@ -128,20 +136,33 @@ def cases(quick: bool) -> pd.DataFrame:
             rows.append({"case_id": f"gen{n}-{energy}", "source": "generated", "instance": f"gen-{n}-{k}",
                          "n_customers": n, "n_drones": k, "seed": 1, "energy": energy, "method": method,
                          "time_limit_s": limit, "path": "", "vehicles": 0})
-    for name, method in (CHENG[:2] if quick else CHENG):
-        path = SHARED / "cheng_drp_a" / f"{name}.txt"
-        if path.is_file():
-            for energy in (("rh",) if quick else ("rh", "linear")):
-                rows.append({"case_id": f"{name}-{energy}", "source": "cheng", "instance": name, "n_customers": 0,
-                             "n_drones": 0, "seed": 0, "energy": energy, "method": method, "time_limit_s": limit,
-                             "path": str(path), "vehicles": 0})
-    for name, vehicles in (MFSTSP[:1] if quick else MFSTSP):
-        path = SHARED / "mfstsp" / "Problems" / name
-        if path.is_dir():
-            for energy in ("mfstsp-nonlinear", "mfstsp-linear"):
-                rows.append({"case_id": f"{name}-{vehicles}-{energy}", "source": "mfstsp", "instance": name,
-                             "n_customers": 0, "n_drones": 0, "seed": 0, "energy": energy, "method": "heuristic",
-                             "time_limit_s": limit, "path": str(path), "vehicles": vehicles})
+    sets = {name: locate(name, data, quick) for name in ("cheng_drp_a", "mfstsp")}
+    for name, folder in sets.items():
+        if folder is None:
+            note(f"{missing([name], data)}; the cases of {name}/ are left out")
+    cheng = (CHENG[:2] if quick else CHENG) if sets["cheng_drp_a"] else ()
+    murray_raj = (MFSTSP[:1] if quick else MFSTSP) if sets["mfstsp"] else ()
+    absent = []
+    for name, method in cheng:
+        path = sets["cheng_drp_a"] / f"{name}.txt"
+        if not path.is_file():
+            absent.append(path)
+            continue
+        for energy in (("rh",) if quick else ("rh", "linear")):
+            rows.append({"case_id": f"{name}-{energy}", "source": "cheng", "instance": name, "n_customers": 0,
+                         "n_drones": 0, "seed": 0, "energy": energy, "method": method, "time_limit_s": limit,
+                         "path": str(path), "vehicles": 0})
+    for name, vehicles in murray_raj:
+        path = sets["mfstsp"] / "Problems" / name
+        if not path.is_dir():
+            absent.append(path)
+            continue
+        for energy in ("mfstsp-nonlinear", "mfstsp-linear"):
+            rows.append({"case_id": f"{name}-{vehicles}-{energy}", "source": "mfstsp", "instance": name,
+                         "n_customers": 0, "n_drones": 0, "seed": 0, "energy": energy, "method": "heuristic",
+                         "time_limit_s": limit, "path": str(path), "vehicles": vehicles})
+    if absent:
+        note(f"no {', '.join(map(str, absent))}; the cases of these instances are left out")
     return pd.DataFrame(rows)
 
 
@@ -210,11 +231,12 @@ def _plot(results: pd.DataFrame, path: Path) -> None:
 
 
 def run(out_dir="benchmarks/out/multitrip", quick: bool = False, workers: int = 1, executor: str = "local",
-        scheduler: str | None = None) -> dict:
-    """Run the benchmark; returns the summary."""
+        scheduler: str | None = None, data=None, time_limit_s: float | None = None) -> dict:
+    """Run the benchmark; returns the summary.  ``data`` and ``time_limit_s``: see :func:`cases`."""
+    table = cases(quick, data, time_limit_s)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    results = run_sweep(cases(quick), task, out / "multitrip.csv", validate=validate, workers=workers,
+    results = run_sweep(table, task, out / "multitrip.csv", validate=validate, workers=workers,
                         executor=executor, scheduler=scheduler, desc="multitrip")
     rates = check_rate(quick)
     rates.to_csv(out / "multitrip_checks.csv", index=False)
@@ -229,8 +251,17 @@ def run(out_dir="benchmarks/out/multitrip", quick: bool = False, workers: int = 
                                         if "pyvrp_energy_violations" in results and pyvrp_available() else None)}
 
 
+def _extend(parser) -> None:
+    parser.add_argument("--time-limit", type=float, default=None, help="seconds per solver run (default 60, quick 10)")
+
+
+def _extra(args) -> dict:
+    return {"data": args.data, "time_limit_s": args.time_limit}
+
+
 def main(argv=None) -> int:
-    return benchmark_main(run, "Multi-trip drone delivery under each energy model", "benchmarks/out/multitrip", argv)
+    return benchmark_main(run, "Multi-trip drone delivery under each energy model", "benchmarks/out/multitrip", argv,
+                          _extend, _extra)
 
 
 if __name__ == "__main__":

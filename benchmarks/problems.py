@@ -3,9 +3,8 @@
 Sources
 -------
 ``mfstsp``
-    Murray & Raj's (2020) problem folders (``Problems/<name>/``) of the data
-    folder given by ``data_dir``, the ``TRUCKDRONE_MFSTSP_DATA`` environment
-    variable or, by default, ``../shared/data/mfstsp`` beside the repository.
+    Murray & Raj's (2020) problem folders (``Problems/<name>/``) of an
+    ``mfstsp/`` folder, found by :func:`benchmarks.data.require`.
 ``generated``
     Random problems in Murray & Raj's format: customers uniform in a square
     of ``side_m`` around the depot, Euclidean truck legs with a road circuity
@@ -41,12 +40,12 @@ from __future__ import annotations
 import dataclasses
 import itertools
 import math
-import os
 from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
 
+from truckdrone.benchmarks.data import note
 from truckdrone.energy.errors import InputError
 from truckdrone.energy.presets import MFSTSP_VEHICLES
 from truckdrone.energy.specs import LB_TO_KG, Battery, Drone
@@ -72,31 +71,28 @@ CIRCUITY = 1.3
 TRUCK_SERVICE_S = 30.0
 
 
-def data_dir(path=None) -> Path:
-    """The mFSTSP data folder (holding ``Problems/``)."""
-    if path is None:
-        path = os.environ.get("TRUCKDRONE_MFSTSP_DATA") or Path(__file__).resolve().parents[2] / "shared/data/mfstsp"
-    path = Path(path)
-    if not (path / "Problems").is_dir():
-        raise InputError(f"{path}: no Problems/ folder of Murray & Raj's mFSTSP data "
-                         "(give --data DIR or set TRUCKDRONE_MFSTSP_DATA)")
-    return path
+def mfstsp_problem_names(sizes, folder, per_size: int | None = None) -> list[str]:
+    """Problem folder names with ``sizes`` customers, Buffalo and Seattle alternating, ``per_size`` of each size.
 
-
-def mfstsp_problem_names(sizes=(10, 25), data=None, per_size: int | None = None) -> list[str]:
-    """Problem folder names with ``sizes`` customers, Buffalo and Seattle alternating, ``per_size`` of each size."""
-    root = data_dir(data)
+    ``folder`` is an ``mfstsp/`` set folder (holding ``Problems/``).  A size
+    with no problem there is left out with a note on stderr; none at all is
+    an :class:`InputError`.
+    """
+    root = Path(folder)
     names = []
-    for folder in sorted((root / "Problems").iterdir()):
-        if is_problem_folder(folder):
-            n = sum(1 for line in (folder / "tbl_locations.csv").read_text().splitlines()
+    for problem in sorted((root / "Problems").iterdir()):
+        if is_problem_folder(problem):
+            n = sum(1 for line in (problem / "tbl_locations.csv").read_text().splitlines()
                     if line.strip() and not line.startswith("%")) - 1
-            names.append((n, folder.name))
+            names.append((n, problem.name))
+    absent = [size for size in sizes if not any(n == size for n, _ in names)]
+    if len(absent) == len(sizes):
+        raise InputError(f"{root / 'Problems'}: no problem with {' or '.join(map(str, sizes))} customers")
+    if absent:
+        note(f"{root / 'Problems'}: no problem with {' or '.join(map(str, absent))} customers; those sizes are left out")
     out = []
     for size in sizes:
         group = [name for n, name in names if n == size]
-        if not group:
-            raise InputError(f"{root}: no problem with {size} customers")
         # the folders of one size are two cities in two runs of time stamps: interleave them
         half = (len(group) + 1) // 2
         mixed = [x for pair in itertools.zip_longest(group[:half], group[half:]) for x in pair if x is not None]
@@ -183,10 +179,13 @@ def generated_problem(n_customers: int, seed: int, vehicles: int = 101, n_uavs: 
 def base_problem(source: str, name: str, vehicles: int, n_uavs: int, data: str | None = None) -> tuple[Problem, UavRow]:
     """A benchmark problem (nonlinear model) and its UAV row; cached per worker process.
 
-    ``name`` is a problem folder for ``mfstsp`` and ``gen-<customers>-<seed>`` for ``generated``.
+    ``name`` is a problem folder of the ``mfstsp/`` set folder ``data`` for
+    ``mfstsp`` and ``gen-<customers>-<seed>`` for ``generated``.
     """
     if source == "mfstsp":
-        folder = data_dir(data) / "Problems" / name
+        if not data:
+            raise InputError(f"mfstsp problem {name}: no mfstsp/ folder given")
+        folder = Path(data) / "Problems" / name
         problem = read_problem(folder, vehicles, n_uavs, energy="mfstsp-nonlinear")
         row = read_vehicles(find_vehicle_file(folder, vehicles)).uavs[0]
         return problem, row

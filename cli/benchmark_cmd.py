@@ -1,17 +1,20 @@
-"""``truckdrone benchmark NAME``: run one of the benchmarks of the ``benchmarks`` package.
+"""``truckdrone benchmark NAME [OPTIONS]``: run one of the benchmarks of ``truckdrone.benchmarks``.
 
-``truckdrone benchmark NAME [--quick] [--out DIR] [--workers N] [--executor local|dask]
-[--scheduler ADDRESS]`` imports ``benchmarks.<module>`` by the name table
-:data:`BENCHMARKS` and calls its ``run(out_dir, quick=…, workers=…,
-executor=…, scheduler=…)``; the summary it returns is printed.  A module
-whose ``run`` has another signature is run through its own ``main(argv)``
-with ``--quick``, ``--out`` and ``--workers`` (local executor only).
+The command imports the module of ``NAME`` (:data:`BENCHMARKS`) and hands
+every option after ``NAME`` to that module's ``main(argv)``, so
+``truckdrone benchmark NAME OPTIONS`` is ``python -m
+truckdrone.benchmarks.<module> OPTIONS``; ``truckdrone benchmark NAME --help``
+lists the options of one benchmark.  Every benchmark takes ``--quick`` and
+``--data DIR`` (the folder holding the peer data sets, default
+``$TRUCKDRONE_DATA``; :mod:`truckdrone.benchmarks.data`).  The module prints
+its summary, or one ``error:`` line; a non-zero status ends the command
+with that exit status.
 """
 
 from __future__ import annotations
 
+import argparse
 import importlib
-import inspect
 
 from truckdrone.energy.errors import InputError
 
@@ -29,14 +32,13 @@ BENCHMARKS = {
 
 def add_parser(sub) -> None:
     p = sub.add_parser("benchmark", help="run a benchmark (energy-atlas, model-routes, …)",
-                       description="Run a benchmark; results go to --out (CSV, markdown, PNG).")
+                       description="Run a benchmark; results go to --out (CSV, markdown, PNG).  Options after NAME "
+                                   "go to the benchmark: truckdrone benchmark NAME --help lists them.  Peer data: "
+                                   "--data DIR or TRUCKDRONE_DATA (the folder holding mfstsp/, murray_chu_fstsp/, "
+                                   "cheng_drp_a/, …); --quick without it runs on a sample that ships with truckdrone.")
     p.add_argument("name", help="one of: " + ", ".join(BENCHMARKS))
-    p.add_argument("--quick", action="store_true", help="a representative subset (minutes)")
-    p.add_argument("--out", default=None, help="output folder (default benchmarks/out/NAME)")
-    p.add_argument("--workers", type=int, default=1, help="worker processes (default 1)")
-    p.add_argument("--executor", choices=("local", "dask"), default="local")
-    p.add_argument("--scheduler", default=None, help="Dask scheduler address (default: a LocalCluster)")
-    p.add_argument("--json", action="store_true")
+    p.add_argument("options", nargs=argparse.REMAINDER,
+                   help="the benchmark's options, e.g. --quick --data DIR --out DIR --workers N")
     p.set_defaults(func=cmd_benchmark)
 
 
@@ -54,38 +56,12 @@ def load(name: str):
         raise
 
 
-def follows_convention(run) -> bool:
-    """Whether ``run`` is ``run(out_dir, quick=, workers=, executor=, scheduler=, ...)``."""
-    params = inspect.signature(run).parameters
-    return list(params)[:1] == ["out_dir"] and all(p in params for p in ("quick", "workers", "executor", "scheduler"))
-
-
-def _through_main(name: str, module, args) -> dict:
-    if args.executor != "local":
-        raise InputError(f"benchmark {name} runs on the local executor only")
-    argv = ["--quick"] if args.quick else []
-    if args.out:
-        argv += ["--out", args.out]
-    if args.workers != 1:
-        argv += ["--workers", str(args.workers)]
-    try:
-        status = module.main(argv)
-    except SystemExit as exc:
-        if exc.code not in (0, None):
-            raise InputError(f"benchmark {name} does not take the options {' '.join(argv)}") from None
-        status = 0
-    if status not in (0, None):
-        raise InputError(f"benchmark {name} failed with status {status}")
-    return {"benchmark": name, "status": "done"}
-
-
-def cmd_benchmark(args):
-    if args.workers < 1:
-        raise InputError(f"--workers: expected a positive integer, got {args.workers}")
-    if args.scheduler and args.executor != "dask":
-        raise InputError("--scheduler needs --executor dask")
+def cmd_benchmark(args) -> None:
+    """Run the benchmark's ``main`` on the options; a non-zero status ends the process with it."""
     module = load(args.name)
-    if not follows_convention(module.run):
-        return _through_main(args.name, module, args)
-    out = args.out or f"benchmarks/out/{args.name}"
-    return module.run(out, quick=args.quick, workers=args.workers, executor=args.executor, scheduler=args.scheduler)
+    try:
+        status = module.main(args.options)
+    except SystemExit as exc:  # argparse of the benchmark: --help (0) or a usage error (2), already printed
+        status = exc.code
+    if status not in (0, None):
+        raise SystemExit(status)

@@ -127,8 +127,8 @@ def test_route_difference_by_hand():
 
 
 def test_model_routes_on_archived_plans(tmp_path):
-    data = shared_path("data", "mfstsp")
-    names = model_routes.mfstsp_problem_names((10,), data, per_size=2)
+    data = shared_path("data")
+    names = model_routes.mfstsp_problem_names((10,), data / "mfstsp", per_size=2)
     summary = model_routes.run(tmp_path, problems=[("mfstsp", n) for n in names], n_uavs=(1,), planner="archive",
                                eval_models=("mfstsp-nonlinear", "unlimited", "fixed-time"), data=data,
                                progress=False)
@@ -168,7 +168,7 @@ def test_sustainability_reproduces_rho1(tmp_path):
     assert rho["ours"] == pytest.approx(47, abs=0.5)
 
 
-def test_cli_benchmark_errors(capsys, monkeypatch):
+def test_cli_benchmark_errors(capsys, monkeypatch, tmp_path):
     from truckdrone.cli import benchmark_cmd
 
     assert cli_main(["benchmark", "no-such-benchmark"]) == 2
@@ -176,4 +176,7 @@ def test_cli_benchmark_errors(capsys, monkeypatch):
     monkeypatch.setitem(benchmark_cmd.BENCHMARKS, "ghost", "truckdrone.benchmarks.ghost_not_written")
     assert cli_main(["benchmark", "ghost"]) == 2
     assert "benchmark ghost is not available" in capsys.readouterr().err
-    assert cli_main(["benchmark", "energy-atlas", "--scheduler", "tcp://x:1"]) == 2
+    with pytest.raises(SystemExit) as info:
+        cli_main(["benchmark", "energy-atlas", "--scheduler", "tcp://x:1", "--out", str(tmp_path)])
+    assert info.value.code == 2
+    assert "error: --scheduler needs --executor dask" in capsys.readouterr().err
