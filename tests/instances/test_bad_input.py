@@ -162,7 +162,7 @@ def test_unknown_formats_and_options(tmp_path):
         detect_format(BAD)
     other = tmp_path / "plan.txt"
     other.write_text("route: 0 1 2\n")
-    with pytest.raises(FormatError, match="unknown problem format: expected a problem folder or a .json file"):
+    with pytest.raises(FormatError, match="unknown problem format: expected a problem folder, a .json file or an Agatz TSP-D .txt instance"):
         read_problem(other)
     with pytest.raises(FormatError, match=r"unknown solution format"):
         read_solution(MR / "locations_no_depot.csv")
