@@ -23,6 +23,7 @@ import numpy as np
 from truckdrone.routing.multitrip.evaluate import evaluate as evaluate_trips
 from truckdrone.routing.multitrip.solution import MultiTripSolution
 from truckdrone.routing.problem import Problem
+from truckdrone.routing.round_trips import round_trip_blocks, round_trip_s, round_trips
 from truckdrone.routing.solution import Evaluation, Operation, Schedule, Solution, Sortie, SortieTiming
 from truckdrone.routing.views import based_part, local_trips, truck_part
 from truckdrone.routing import sorties as sortie_energy
@@ -138,35 +139,6 @@ def check_structure(problem: Problem, solution: Solution, elsewhere: dict[int, i
                 fatal.append(f"drone {t.drone}: round trip from node {t.launch} while it is on the sortie "
                              f"launched at {s.launch} and recovered at {s.recovery}")
     return fatal, other
-
-
-def round_trips(solution: Solution) -> dict[int, dict[int, list[Sortie]]]:
-    """Sorties recovered where they were launched: node -> drone -> sorties, in the solution's order."""
-    out: dict[int, dict[int, list[Sortie]]] = {}
-    for s in solution.sorties:
-        if s.launch == s.recovery:
-            out.setdefault(s.launch, {}).setdefault(s.drone, []).append(s)
-    return out
-
-
-def round_trip_s(problem: Problem, s: Sortie, flight_s: float) -> tuple[float, float, float]:
-    """Take-off, touchdown and end of a round trip ``s`` from its start at the stop [s after the start].
-
-    The launch takes s_L; the drone takes off at its end (or start, see
-    :class:`Rules`), flies ``flight_s`` and is recovered, in s_R, once it is
-    back and the launch is over.
-    """
-    dtype = problem.uav(s.drone).type
-    launch = problem.launch_time_s(dtype, s.launch)
-    takeoff = launch if problem.rules.drone_departs_at == "launch_end" else 0.0
-    touchdown = takeoff + flight_s
-    return takeoff, touchdown, max(touchdown, launch) + float(dtype.recovery_time_s)
-
-
-def round_trip_blocks(problem: Problem, solution: Solution, flight: dict) -> dict[int, dict[int, float]]:
-    """Duration of all round trips of each drone at each stop, back to back: node -> drone -> [s]."""
-    return {node: {v: sum(round_trip_s(problem, s, flight[s])[2] for s in lst) for v, lst in by_drone.items()}
-            for node, by_drone in round_trips(solution).items()}
 
 
 def required_operations(problem: Problem, solution: Solution) -> dict[int, list[str]]:

@@ -15,6 +15,7 @@ from __future__ import annotations
 from itertools import permutations
 
 from truckdrone.routing.problem import Problem
+from truckdrone.routing.round_trips import round_trip_blocks
 from truckdrone.routing.solution import Solution
 
 MAX_FULL_PERMUTATION = 6
@@ -76,6 +77,7 @@ def best_orders(problem: Problem, solution: Solution, required: dict[int, list[s
     route = solution.truck_route
     c1 = problem.end_depot
     tau = problem.truck_time_s
+    blocks = round_trip_blocks(problem, solution, flight)
 
     def dur(node, op):
         if op == "S":
@@ -98,7 +100,8 @@ def best_orders(problem: Problem, solution: Solution, required: dict[int, list[s
                     ready[op] = takeoff[s.drone] + flight[s]
             orders = [fixed[node]] if node in fixed else valid_orders(ops, ready)
             for order in orders:
-                h, new_takeoff, touchdown = _simulate(node, order, a, ready, takeoff, dur, rules, c1)
+                h, new_takeoff, touchdown = _simulate(node, order, a, ready, takeoff, dur, rules, c1,
+                                                      blocks.get(node, {}))
                 if end is not None and not _endurance_ok(node, touchdown, takeoff, by_op, end, dur, rules):
                     continue
                 new.append((h, new_takeoff, chosen + ((node, order),)))
@@ -127,8 +130,14 @@ def _endurance_ok(node, touchdown, takeoff, by_op, end, dur, rules) -> bool:
     return True
 
 
-def _simulate(node, order, a, ready, takeoff, dur, rules, c1):
-    """Times at one stop for one order → (departure, take-offs of drones in the air, touchdowns here)."""
+def _simulate(node, order, a, ready, takeoff, dur, rules, c1, block=None):
+    """Times at one stop for one order → (departure, take-offs of drones in the air, touchdowns here).
+
+    ``block`` (drone -> [s]) holds the duration of the drone's round trips at
+    the stop: after its recovery there (or the truck's arrival), before its launch.
+    """
+    block = block or {}
+    free = {v: a + d for v, d in block.items() if f"R{v}" not in order}  # drone -> end of its round trips
     new_takeoff = dict(takeoff)
     touchdown = {}
     truck_at_end = not (node == c1 and not rules.require_truck_at_depot)
@@ -146,6 +155,8 @@ def _simulate(node, order, a, ready, takeoff, dur, rules, c1):
         start = max(unforced, ready.get(op, 0.0))
         if rules.relaunch_overlaps_launch and op[0] == "L" and prev is not None and prev[0] == f"R{op[1:]}":
             start = max(chain - d, prev[1] + prev[2], a if truck_at_end else 0.0)
+        if op[0] == "L" and int(op[1:]) in free:
+            start = max(start, free[int(op[1:])])
         end = start + d
         chain = end
         prev = (op, unforced, d)
@@ -156,7 +167,10 @@ def _simulate(node, order, a, ready, takeoff, dur, rules, c1):
         elif op[0] == "R":
             new_takeoff.pop(int(op[1:]), None)
             touchdown[int(op[1:])] = start
+            if int(op[1:]) in block:
+                free[int(op[1:])] = end + block[int(op[1:])]
         last = max(last, end)
+    last = max([last, *free.values()])
     if not truck_waits or not truck_at_end:
         return a, new_takeoff, touchdown
     return max(a, last, serve_end), new_takeoff, touchdown

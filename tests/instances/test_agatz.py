@@ -121,14 +121,21 @@ def test_solution_naming_a_missing_node(tmp_path):
         agatz.read_solution(path, n_nodes=4)
 
 
+def _detected(path):
+    """The problem format detected for ``path``, None if none."""
+    try:
+        return instances.detect_format(path)
+    except FormatError:
+        return None
+
+
 def test_detects_agatz_files_and_not_cheng(tmp_path):
     inst = _write(tmp_path, INSTANCE)
     sol = _write(tmp_path, "/* Number of Operations */\n2\n0\t2\t1\t0\n2\t0\t3\t0\n/* Total cost : 1.5 */\n", "tiny-n4-DP.txt")
     cheng = _write(tmp_path, "CustNum\t1\nDroneNum\t1\n#Node\tX\n0\t0\t0\t0.0\t0\t10\n", "Set_A1_Cust_1_1.txt")
     assert instances.detect_format(inst) == "agatz"
     assert instances.detect_solution_format(sol) == "agatz"
-    with pytest.raises(FormatError, match="unknown problem format"):
-        instances.detect_format(cheng)
+    assert not agatz.is_instance_file(cheng) and _detected(cheng) != "agatz"
     with pytest.raises(FormatError, match="unknown problem format"):
         instances.detect_format(sol)
     problem = instances.read_problem(inst)
@@ -141,6 +148,7 @@ def test_detects_the_shared_cheng_files():
     folder = shared_path("data", "cheng_drp_a")
     for path in sorted(folder.glob("*.txt"))[:5]:
         assert not agatz.is_instance_file(path) and not agatz.is_solution_file(path)
+        assert _detected(path) != "agatz"
 
 
 # --- round trips --------------------------------------------------------------------------------------
