@@ -78,16 +78,21 @@ def run_case(path: Path, time_limit_s: float) -> dict:
 
 
 def summary(rows: list[dict]) -> str:
-    """A Markdown summary: per node count, proven runs, matches of the published optimum, times."""
-    lines = ["| nodes | runs | proven | = published | worse | better | median s | max s |",
-             "|---|---|---|---|---|---|---|---|"]
+    """A Markdown summary per node count: proven runs, matches of the published optimum, times.
+
+    "special": the published plan has a round trip or the truck reaches a node twice.
+    """
+    lines = ["| nodes | runs | proven | = published | worse | better | worse, published plan special | median s | max s |",
+             "|---|---|---|---|---|---|---|---|---|"]
     for n in sorted({r["nodes"] for r in rows}):
         group = [r for r in rows if r["nodes"] == n]
         ref = [r for r in group if r["rel_diff"] is not None]
+        worse = [r for r in ref if r["rel_diff"] > MATCH_REL]
         times = sorted(r["runtime_s"] for r in group)
         lines.append(f"| {n} | {len(group)} | {sum(r['status'] == 'optimal' for r in group)} | "
-                     f"{sum(abs(r['rel_diff']) <= MATCH_REL for r in ref)} | "
-                     f"{sum(r['rel_diff'] > MATCH_REL for r in ref)} | {sum(r['rel_diff'] < -MATCH_REL for r in ref)} | "
+                     f"{sum(abs(r['rel_diff']) <= MATCH_REL for r in ref)} | {len(worse)} | "
+                     f"{sum(r['rel_diff'] < -MATCH_REL for r in ref)} | "
+                     f"{sum(str(r['published_special']) == 'True' for r in worse)} | "
                      f"{times[len(times) // 2]:.2f} | {times[-1]:.2f} |")
     return "\n".join(lines) + "\n"
 

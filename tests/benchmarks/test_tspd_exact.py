@@ -1,0 +1,35 @@
+"""The TSP-D exact-solver study: its cases and one run against a published optimum."""
+
+from __future__ import annotations
+
+import pytest
+
+from tests.conftest import shared_path
+from truckdrone.benchmarks import tspd_exact
+
+
+def test_cases_are_the_small_instances_of_every_set_and_the_uniform_ones_to_17():
+    root = shared_path("data", "agatz_tspd")
+    cases = tspd_exact.cases(root)
+    names = {p.stem for p in cases}
+    assert len(cases) == 3 * 3 * 5 * 10 + 8 * 10
+    assert {"doublecenter-alpha_3-41-n9", "uniform-1-n17", "uniform-51-n10"} <= names
+    assert "uniform-alpha_1-51-n10" not in names and "uniform-61-n20" not in names
+
+
+def test_one_run_matches_the_published_optimum():
+    path = shared_path("data", "agatz_tspd", "uniform", "uniform-1-n5.txt")
+    row = tspd_exact.run_case(path, time_limit_s=30.0)
+    assert row["status"] == "optimal" and row["feasible"]
+    assert row["published_s"] == pytest.approx(158.65169431234995, rel=1e-15)
+    assert abs(row["rel_diff"]) <= tspd_exact.MATCH_REL
+    assert not row["published_special"]
+
+
+def test_summary_counts_matches_and_misses():
+    rows = [{"nodes": 5, "status": "optimal", "runtime_s": 0.1, "rel_diff": 0.0, "published_special": False},
+            {"nodes": 5, "status": "optimal", "runtime_s": 0.3, "rel_diff": 0.02, "published_special": True},
+            {"nodes": 6, "status": "feasible", "runtime_s": 2.0, "rel_diff": None, "published_special": False}]
+    table = tspd_exact.summary(rows).splitlines()
+    assert table[2] == "| 5 | 2 | 2 | 1 | 1 | 0 | 1 | 0.30 | 0.30 |"
+    assert table[3] == "| 6 | 1 | 0 | 0 | 0 | 0 | 0 | 2.00 | 2.00 |"
