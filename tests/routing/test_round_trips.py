@@ -80,3 +80,13 @@ def test_two_drones_loop_in_parallel():
     ev = evaluate(problem, plan)
     assert ev.feasible, ev.violations
     assert ev.makespan_s == pytest.approx(40.0 + 100.0 + 30.0 + 100.0)
+
+
+def test_two_drones_round_trips_at_one_stop_overlap():
+    problem = _problem()
+    problem = problem.with_uavs([Uav(1, problem.uavs[0].type), Uav(2, problem.uavs[0].type)])
+    plan = Solution((0, 1, 4), (Sortie(1, 1, (2,), 1), Sortie(2, 1, (3,), 1)))
+    ev = evaluate(problem, plan)
+    both = max(0.5 * 2 * 30.0, 0.5 * 2 * math.hypot(100, 40))
+    assert ev.feasible, ev.violations
+    assert ev.makespan_s == pytest.approx(100.0 + both + 100.0)
