@@ -8,6 +8,7 @@ from truckdrone import instances
 from truckdrone.energy.errors import InputError
 
 FORMATS = ("auto", *instances.PROBLEM_FORMATS)
+MULTITRIP_FORMATS = ("multitrip-json", "cheng", "mfstsp-multitrip")
 
 
 def vehicles_arg(value):
@@ -18,13 +19,36 @@ def vehicles_arg(value):
 
 
 def load_problem(path, fmt: str = "auto", vehicles=None, drones=None, energy=None, endurance_min=None,
-                 rules=None):
-    """Read a problem with the options the command line gives; ``fmt`` as ``--format``."""
+                 rules=None, drones_only: bool = False):
+    """Read a problem with the options the command line gives; ``fmt`` as ``--format``.
+
+    ``drones_only`` (``--problem multitrip``) reads a Murray & Raj folder as a
+    drone-only problem; Cheng and multi-trip JSON files are drone-only anyway.
+    """
     if fmt not in FORMATS:
         raise InputError(f"--format: unknown format {fmt!r}; use one of {', '.join(FORMATS)}")
     if drones is not None and drones < 1:
         raise InputError(f"--drones must be at least 1, got {drones}")
     fmt = instances.detect_format(path) if fmt == "auto" else fmt
+    if drones_only and fmt == "mfstsp":
+        fmt = "mfstsp-multitrip"
+    if drones_only and fmt not in MULTITRIP_FORMATS:
+        raise InputError(f"--problem multitrip: {path} is a {fmt} problem with a truck; drone-only formats are "
+                         f"{', '.join(MULTITRIP_FORMATS)} (or a Murray & Raj folder)")
+    if fmt in MULTITRIP_FORMATS:
+        for flag, value in (("--endurance-min", endurance_min), ("--rules", rules)):
+            if value is not None:
+                raise InputError(f"{flag} applies to Murray & Chu folders only")
+        if fmt == "multitrip-json":
+            if energy is not None or drones is not None:
+                raise InputError("--energy and --drones do not apply to JSON multi-trip problems: set them in the file")
+            return instances.read_problem(path, fmt)
+        if fmt == "cheng" and vehicles is not None:
+            raise InputError("--vehicles applies to Murray & Raj problem folders only")
+        options = {"n_drones": drones, "energy": energy}
+        if fmt == "mfstsp-multitrip":
+            options["vehicles"] = vehicles_arg(vehicles) or 101
+        return instances.read_problem(path, fmt, **options)
     if fmt == "mfstsp":
         return instances.read_problem(path, "mfstsp", vehicles=vehicles_arg(vehicles), n_uavs=drones, energy=energy)
     for flag, value in (("--vehicles", vehicles),):

@@ -1,12 +1,16 @@
-"""``truckdrone solve``: plan a truck with drones (FSTSP / mFSTSP) or a multi-trip drone fleet."""
+"""``truckdrone solve``: plan any fleet (a truck with carried drones, based drones, or both)."""
 
 from __future__ import annotations
 
+import math
 import sys
 
-from truckdrone.energy.errors import InputError
 from truckdrone.cli.loading import FORMATS, load_problem
+from truckdrone.energy.errors import InputError
+from truckdrone.instances import write_solution
 from truckdrone.routing.report import summary
+from truckdrone.routing.solve import solve
+from truckdrone.routing.stop import MaxRuntime
 
 
 def add_parser(sub) -> None:
@@ -63,53 +67,54 @@ def _with_bound(problem, result, time_limit_s: float):
     return replace(result, bound_s=min(bound, result.objective_s), status=status)
 
 
+def _num(x):
+    """JSON-safe number: None for NaN and infinities."""
+    return None if x is None or (isinstance(x, float) and not math.isfinite(x)) else x
+
+
 def cmd_solve(args):
     if args.time_limit is not None and not args.time_limit > 0:
         raise InputError(f"--time-limit must be positive, got {args.time_limit}")
     if args.bound is not None and not args.bound > 0:
         raise InputError(f"--bound must be a positive time limit [s], got {args.bound}")
-    if args.problem_kind == "multitrip":
-        from truckdrone.cli.solve_multitrip import run
-
-        if args.bound is not None:
-            raise InputError("--bound applies to FSTSP / mFSTSP problems, not to --problem multitrip")
-        args.problem_path = args.problem
-        return run(args)
     problem = load_problem(args.problem, args.format, args.vehicles, args.drones, args.energy,
-                           args.endurance_min, args.rules)
+                           args.endurance_min, args.rules, drones_only=args.problem_kind == "multitrip")
     if args.problem_kind == "fstsp" and len(problem.uavs) != 1:
         raise InputError(f"--problem fstsp has one drone; the problem has {len(problem.uavs)} (use --problem mfstsp)")
+    if args.bound is not None and problem.kind not in ("tsp", "fstsp", "mfstsp"):
+        raise InputError("--bound applies to a truck with carried drones (FSTSP / mFSTSP), not to "
+                         f"{problem.kind} problems")
     progress = _progress(not args.quiet)
-    if args.method == "exact":
-        from truckdrone.routing.fstsp.exact import solve_exact
-
-        result = solve_exact(problem, time_limit_s=args.time_limit)
-    else:
-        from truckdrone.routing.fstsp import solve
-        from truckdrone.routing.stop import MaxRuntime
-
-        result = solve(problem, stop=MaxRuntime(args.time_limit), seed=args.seed, progress=progress)
+    result = solve(problem, stop=MaxRuntime(args.time_limit), method=args.method, seed=args.seed, progress=progress)
     if progress and sys.stderr.isatty():
         print(file=sys.stderr)
     if args.bound is not None:
         result = _with_bound(problem, result, args.bound)
     if result.solution is None:
-        return {"objective_s": None, "feasible": False, "status": result.status, "bound_s": result.bound_s,
-                "runtime_s": result.runtime_s, "truck_route": [], "sorties": [],
-                "n_drone_customers": 0, "n_truck_customers": 0}
+        return {"problem": problem.name, "problem_class": problem.kind, "objective_s": None, "feasible": False,
+                "status": result.status, "bound_s": _num(result.bound_s), "runtime_s": result.runtime_s,
+                "truck_route": [], "sorties": [], "trips": [], "n_drone_customers": 0, "n_truck_customers": 0}
     solution, ev = result.solution, result.evaluation
+    served = set(solution.truck_route) | set(solution.drone_customers) | set(solution.trip_customers)
     doc = {
         "problem": problem.name,
-        "objective_s": result.objective_s,
+        "problem_class": problem.kind,
+        "objective": list(problem.objective),
+        "objective_s": _num(result.objective_s),
         "status": result.status,
-        "bound_s": result.bound_s,
+        "bound_s": _num(result.bound_s),
         "runtime_s": result.runtime_s,
         **{k: v for k, v in summary(problem, solution, ev).items() if k != "makespan_s"},
+        "objectives": {k: _num(v) for k, v in ev.objectives.items()},
         "truck_route": list(solution.truck_route),
         "sorties": [{"drone": s.drone, "launch": s.launch, "customers": list(s.customers), "recovery": s.recovery}
                     for s in solution.sorties],
+        "trips": [{"drone": t.drone, "customers": list(t.customers), "start_s": t.start_s, "end_s": t.end_s,
+                   "energy_j": _num(t.energy_j), "payload_kg": t.payload_kg, "flight_s": t.flight_s}
+                  for t in ev.trips],
+        "unserved": [c for c in problem.customers if c not in served],
         "operation_order": {str(k): list(v) for k, v in ev.operation_order.items()},
-        "energy_model": problem.uavs[0].type.model.name,
+        "energy_model": problem.uavs[0].type.model.name if problem.uavs else None,
         "iterations": result.statistics.iterations,
     }
     from truckdrone.routing.report import sustainability_table
@@ -120,16 +125,16 @@ def cmd_solve(args):
                                                    "co2e_kg_per_delivery")}
         for row in table.index}
     if args.out:
-        from truckdrone.instances.json_format import write_solution_json
-
-        write_solution_json(args.out, problem, solution, ev)
+        write_solution(args.out, problem, solution, ev, format="json")
         doc["out"] = args.out
     if args.write_mfstsp_solution:
-        from truckdrone.instances.mfstsp_solution import write_solution
+        if not problem.has_truck or problem.based:
+            raise InputError("--write-mfstsp-solution writes a truck with carried drones; this plan has based drones")
+        from truckdrone.instances.mfstsp_solution import write_solution as write_mfstsp
 
         name = problem.uavs[0].type.name
         vehicle = int(name) if name.isdigit() else 101
-        write_solution(args.write_mfstsp_solution, problem, solution, ev, vehicle_file=vehicle,
+        write_mfstsp(args.write_mfstsp_solution, problem, solution, ev, vehicle_file=vehicle,
                        problem_type="mFSTSP IP" if args.method == "exact" else "mFSTSP Heuristic",
                        cutoff_s=args.time_limit)
         doc["mfstsp_solution"] = args.write_mfstsp_solution

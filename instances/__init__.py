@@ -8,7 +8,13 @@
 * ``agatz`` — an Agatz, Bouman & Schmidt (2018) TSP-D ``.txt`` instance and
   their solution files (:mod:`instances.agatz`);
 * ``json`` — truckdrone's own files (:mod:`instances.json_format`,
-  :mod:`instances.json_solution`; schema in ``docs/formats.md``).
+  :mod:`instances.json_solution`; schema in ``docs/formats.md``);
+* ``multitrip-json`` — truckdrone's drone-only JSON (:mod:`instances.multitrip_json`);
+* ``cheng`` — a Cheng, Adulyasak & Rousseau (2020) Set A file (:mod:`instances.cheng`);
+* ``mfstsp-multitrip`` — a Murray & Raj folder read as a drone-only problem
+  (:mod:`instances.mfstsp_multitrip`; never detected, always asked for).
+
+Every reader returns a :class:`~truckdrone.routing.problem.Problem`.
 """
 
 from __future__ import annotations
@@ -22,18 +28,25 @@ from truckdrone.instances.errors import FormatError
 from truckdrone.routing.problem import Problem
 from truckdrone.routing.solution import Solution
 
-PROBLEM_FORMATS = ("mfstsp", "murray-chu", "json", "agatz")
+PROBLEM_FORMATS = ("mfstsp", "murray-chu", "json", "agatz", "multitrip-json", "cheng", "mfstsp-multitrip")
 EXAMPLES = Path(__file__).resolve().parent / "examples"
 
 
 def _readers():
-    from truckdrone.instances import agatz, json_format, mfstsp, murray_chu
+    from truckdrone.instances import agatz, cheng, json_format, mfstsp, mfstsp_multitrip, multitrip_json, murray_chu
     return {"mfstsp": mfstsp.read_problem, "murray-chu": murray_chu.read_problem, "json": json_format.read_problem,
-            "agatz": agatz.read_problem}
+            "agatz": agatz.read_problem, "multitrip-json": multitrip_json.read_problem, "cheng": cheng.read_problem,
+            "mfstsp-multitrip": mfstsp_multitrip.read_problem}
 
 
 def detect_format(path) -> str:
-    """``"mfstsp"``, ``"murray-chu"``, ``"json"`` or ``"agatz"`` for a problem folder or file; :class:`FormatError` otherwise."""
+    """The format of a problem folder or file (one of :data:`PROBLEM_FORMATS`); :class:`FormatError` otherwise.
+
+    A folder is ``mfstsp`` or ``murray-chu``; a JSON file ``multitrip-json``
+    when its ``format`` is ``truckdrone-multitrip``, else ``json``; a text
+    file ``cheng`` when it starts with ``CustNum``, else ``agatz`` when it
+    reads as one.
+    """
     from truckdrone.instances import agatz, mfstsp, murray_chu
     path = Path(path)
     if not path.exists():
@@ -46,11 +59,22 @@ def detect_format(path) -> str:
         raise FormatError(path, "unknown problem format: a folder with neither tbl_locations.csv (mfstsp) "
                                 "nor nodes.csv, tau.csv and tauprime.csv (murray-chu)")
     if path.suffix.lower() == ".json" or _first_char(path) == "{":
-        return "json"
+        return "multitrip-json" if '"truckdrone-multitrip"' in _head(path, 4096) else "json"
+    if _head(path, 64).lstrip().startswith("CustNum"):
+        return "cheng"
     if agatz.is_instance_file(path):
         return "agatz"
     raise FormatError(path, "unknown problem format: expected a problem folder, a .json file or an Agatz TSP-D "
                             ".txt instance")
+
+
+def _head(path: Path, size: int) -> str:
+    """The first ``size`` bytes of a file as text (BOM dropped)."""
+    try:
+        with open(path, "rb") as fh:
+            return fh.read(size).decode("utf-8", "replace").lstrip("\ufeff")
+    except OSError as exc:
+        raise FormatError(path, f"cannot be read ({exc.strerror})") from None
 
 
 def _first_char(path: Path) -> str:

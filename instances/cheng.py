@@ -30,6 +30,8 @@ from pathlib import Path
 
 import numpy as np
 
+from truckdrone.routing.problem import Problem
+from truckdrone.routing.views import problem_of
 from truckdrone.energy import Battery, Drone, Environment, get_model
 from truckdrone.instances.errors import FormatError, parse_number
 from truckdrone.routing.multitrip.problem import DroneClass, MultiTripProblem
@@ -119,3 +121,9 @@ def read_cheng(path, frame_kg: float = 1.5, battery_kg: float = 1.5, n_rotors: i
                             ready_s=data[:, 4], due_s=np.r_[np.inf, data[1:, 5]], horizon_s=float(data[0, 5]),
                             objective=objective, coordinates=xy,
                             info={"source": "Cheng, Adulyasak & Rousseau (2020), Set A", "energy": energy})
+
+
+def read_problem(path, n_drones: int | None = None, energy: str = "rh",
+                 objective: tuple[str, ...] = ("makespan",)) -> Problem:
+    """A Cheng et al. Set A file as a drone-only :class:`Problem` (see :func:`read_cheng` for the parameters)."""
+    return problem_of(read_cheng(path, n_drones=n_drones, energy=energy, objective=objective))

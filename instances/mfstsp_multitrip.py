@@ -17,6 +17,8 @@ from pathlib import Path
 
 import numpy as np
 
+from truckdrone.routing.problem import Problem
+from truckdrone.routing.views import problem_of
 from truckdrone.energy import Battery
 from truckdrone.energy.specs import LB_TO_KG
 from truckdrone.instances.errors import FormatError
@@ -67,3 +69,10 @@ def read_mfstsp_multitrip(folder, vehicles=101, n_drones: int | None = None, ene
                             objective=objective, coordinates=np.column_stack([loc.lat_deg, loc.lon_deg]),
                             info={"source": "Murray & Raj (2020), drone-only", "energy": energy,
                                   "vehicles": vf.path.name})
+
+
+def read_problem(folder, vehicles=101, n_drones: int | None = None, energy: str = "mfstsp-nonlinear",
+                 turnaround_s: float = 0.0) -> Problem:
+    """A Murray & Raj problem folder as a drone-only :class:`Problem` (see :func:`read_mfstsp_multitrip`)."""
+    return problem_of(read_mfstsp_multitrip(folder, vehicles, n_drones=n_drones, energy=energy,
+                                            turnaround_s=turnaround_s))

@@ -28,6 +28,8 @@ from pathlib import Path
 
 import numpy as np
 
+from truckdrone.routing.problem import Problem
+from truckdrone.routing.views import problem_of
 from truckdrone.energy import Battery, get_model, preset
 from truckdrone.energy.errors import InputError
 from truckdrone.instances.errors import FormatError
@@ -130,3 +132,8 @@ def write_multitrip_json(problem_doc: dict, path) -> None:
     path = Path(path)
     path.write_text(json.dumps({"format": FORMAT, "version": 1, **problem_doc}, indent=1))
     read_multitrip_json(path)
+
+
+def read_problem(path) -> Problem:
+    """A ``truckdrone-multitrip`` file as a drone-only :class:`Problem`."""
+    return problem_of(read_multitrip_json(path))

@@ -12,7 +12,7 @@ def summary(problem: Problem, solution: Solution, evaluation: Evaluation) -> dic
         "makespan_s": evaluation.makespan_s,
         "feasible": evaluation.feasible,
         "violations": list(evaluation.violations),
-        "n_drone_customers": len(solution.drone_customers),
+        "n_drone_customers": len(solution.drone_customers) + len(solution.trip_customers),
         "n_truck_customers": len(solution.truck_customers(problem.end_depot)),
     }
 
@@ -22,8 +22,8 @@ def schedule_text(problem: Problem, evaluation: Evaluation) -> str:
     sch = evaluation.schedule
     if sch is None:
         return "no schedule: " + "; ".join(evaluation.violations)
-    df = sch.to_dataframe()
-    lines = [f"problem {problem.name}: makespan {sch.makespan_s:.3f} s "
+    df = evaluation.to_dataframe()
+    lines = [f"problem {problem.name}: makespan {evaluation.makespan_s:.3f} s "
              f"({'feasible' if evaluation.feasible else 'INFEASIBLE'})"]
     for vehicle in ["truck"] + [f"drone {d}" for d in problem.drone_ids]:
         part = df[df.vehicle == vehicle]
@@ -38,6 +38,10 @@ def schedule_text(problem: Problem, evaluation: Evaluation) -> str:
         energy = "" if t.energy_j != t.energy_j else f", energy {t.energy_j / 3600:.2f} Wh"
         lines.append(f"sortie drone {s.drone} {s.launch} -> {','.join(map(str, s.customers))} -> {s.recovery}: "
                      f"hover {t.hover_s:.1f} s, window {t.endurance_s:.1f} s, slack {t.slack_s:.1f} s{energy}")
+    for t in evaluation.trips:
+        energy = "" if t.energy_j != t.energy_j else f", energy {t.energy_j / 3600:.2f} Wh"
+        lines.append(f"trip drone {t.drone} 0 -> {','.join(map(str, t.customers))} -> 0: "
+                     f"{t.start_s:.1f} - {t.end_s:.1f} s, payload {t.payload_kg:.3f} kg{energy}")
     for v in evaluation.violations:
         lines.append(f"violation: {v}")
     return "\n".join(lines)

@@ -151,3 +151,39 @@ def local_trips(part: Part, trips) -> tuple[Trip, ...]:
     drone = {d: k for k, d in enumerate(part.drone_ids)}
     local = {int(n): k for k, n in enumerate(part.nodes)}
     return tuple(Trip(drone[t.drone], tuple(local[c] for c in t.customers), float(t.start_s)) for t in trips)
+
+
+def problem_of(mt: MultiTripProblem) -> Problem:
+    """A multi-trip problem (drones only) as a :class:`Problem`: no truck, one based drone type per class.
+
+    Drones get ids 1..K class after class (the multi-trip view's drone k is id k + 1).
+    """
+    from truckdrone.routing.legs import with_end_depot
+
+    uavs, next_id = [], 1
+    for cls in mt.fleet:
+        dtype = DroneType(cls.name, cls.model, cls.battery, capacity_kg=cls.capacity_kg, launch_time_s=0.0,
+                          recovery_time_s=0.0, service_time_s=0.0, takeoff_s=with_end_depot(cls.takeoff_s),
+                          cruise_s=with_end_depot(cls.cruise_s), landing_s=with_end_depot(cls.landing_s),
+                          distance_m=with_end_depot(cls.distance_m), mode="based", max_parcels=cls.max_parcels,
+                          turnaround_s=cls.turnaround_s, service_mode=cls.service_mode)
+        for _ in range(cls.count):
+            uavs.append(Uav(next_id, dtype))
+            next_id += 1
+    n = mt.parcel_kg.size
+    eligible = np.ones(n + 1, dtype=bool)
+    eligible[[0, n]] = False
+    windows = mt.has_time_windows
+    return Problem(name=mt.name, truck_time_s=None, parcel_kg=with_end_depot(mt.parcel_kg),
+                   truck_service_s=np.zeros(n + 1), drone_eligible=eligible, uavs=tuple(uavs),
+                   coordinates=None if mt.coordinates is None else with_end_depot_rows(mt.coordinates),
+                   drone_service_s=with_end_depot(mt.service_s),
+                   ready_s=with_end_depot(mt.ready_s) if windows else None,
+                   due_s=with_end_depot(mt.due_s) if windows else None, horizon_s=mt.horizon_s,
+                   objective=mt.objective, node_ids=(*mt.node_ids, mt.node_ids[0]))
+
+
+def with_end_depot_rows(points: np.ndarray) -> np.ndarray:
+    """Point rows (n, 2) with the depot's row repeated at the end."""
+    points = np.asarray(points)
+    return np.vstack([points, points[:1]])

@@ -70,8 +70,9 @@ def test_solve_multitrip_cheng(capsys):
     path = shared_path("data", "cheng_drp_a", "Set_A1_Cust_10_1.txt")
     status, text, _ = run(capsys, "solve", path, "--problem", "multitrip", "--time-limit", "20", "--json")
     doc = json.loads(text)
-    assert status == 0 and doc["feasible"]
-    assert all(s["launch"] == 0 for s in doc["sorties"])
+    assert status == 0 and doc["feasible"] and doc["problem_class"] == "multitrip"
+    assert doc["sorties"] == [] and doc["truck_route"] == []
+    assert sorted(c for t in doc["trips"] for c in t["customers"]) == list(range(1, 11))
 
 
 @pytest.mark.parametrize("argv, needle", [

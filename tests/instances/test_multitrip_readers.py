@@ -17,7 +17,7 @@ from truckdrone.instances.cheng import read_cheng
 from truckdrone.instances.errors import FormatError
 from truckdrone.instances.mfstsp_multitrip import read_mfstsp_multitrip
 from truckdrone.instances.multitrip_json import read_multitrip_json
-from truckdrone.cli.solve_multitrip import run
+from truckdrone.cli.main import main
 from truckdrone.routing.multitrip import solve
 
 CHENG = """CustNum\t2
@@ -133,22 +133,24 @@ def test_mfstsp_drone_only():
     assert result.evaluation.feasible
 
 
-def test_cli_run(tmp_path):
+def test_cli_run(tmp_path, capsys):
     out = tmp_path / "out.json"
-    args = SimpleNamespace(problem_path=str(_write(tmp_path, _doc())), format="auto", energy=None, drones=None,
-                           method="exact", time_limit=10, seed=0, out=str(out), json=True)
-    report = run(args)
-    for key in ("objective_s", "feasible", "status", "bound_s", "runtime_s", "truck_route", "sorties",
-                "n_drone_customers", "n_truck_customers"):
+    path = _write(tmp_path, _doc())
+    status = main(["solve", str(path), "--method", "exact", "--time-limit", "10", "--out", str(out), "--json", "--quiet"])
+    report = json.loads(capsys.readouterr().out)
+    assert status == 0
+    for key in ("objective_s", "feasible", "status", "bound_s", "runtime_s", "truck_route", "sorties", "trips",
+                "n_drone_customers", "n_truck_customers", "objectives", "problem_class"):
         assert key in report
-    assert report["truck_route"] == [] and report["n_truck_customers"] == 0
+    assert report["truck_route"] == [] and report["sorties"] == [] and report["n_truck_customers"] == 0
     assert report["n_drone_customers"] == 3 and report["status"] == "optimal"
-    assert all(s["launch"] == 0 and s["recovery"] == 0 for s in report["sorties"])
-    assert sorted(c for s in report["sorties"] for c in s["customers"]) == [11, 12, 13]
-    assert json.loads(out.read_text())["objective_s"] == report["objective_s"]
-    args.energy = "linear"
-    with pytest.raises(InputError, match="--energy"):
-        run(args)
-    args.problem_path = str(tmp_path / "missing.json")
-    with pytest.raises(InputError, match="no such file"):
-        run(args)
+    assert report["problem_class"] == "multitrip"
+    assert sorted(c for t in report["trips"] for c in t["customers"]) == [1, 2, 3]
+    assert {t["drone"] for t in report["trips"]} <= {1, 2, 3}       # drones numbered from 1, as everywhere
+    # the plan written with --out is a solution file that evaluate reads back
+    assert main(["evaluate", str(path), "--solution", str(out), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)[0]["makespan_s"] == pytest.approx(report["objective_s"])
+    assert main(["solve", str(path), "--energy", "linear"]) == 2
+    assert "--energy" in capsys.readouterr().err
+    assert main(["solve", str(tmp_path / "missing.json")]) == 2
+    assert "missing.json" in capsys.readouterr().err
