@@ -40,6 +40,7 @@ import numpy as np
 
 from truckdrone.energy import Drone, Environment
 from truckdrone.energy.errors import InputError
+from truckdrone.instances.atomic import write_text_atomic
 from truckdrone.instances.errors import FormatError, SolutionError, parse_number
 from truckdrone.instances.model_spec import make_model
 from truckdrone.routing.problem import DroneType, Problem, Rules, Uav
@@ -111,18 +112,15 @@ def _read_text(path: Path) -> str:
         raise FormatError(path, f"cannot be read ({exc})") from None
 
 
-def _first_token(path: Path) -> str | None:
-    """The first token of a file outside comments, or None (unreadable, empty, an unclosed comment)."""
+def _head(path: Path) -> str:
+    """The first 4 KiB of a file without its comments, cut at an unclosed one; empty if unreadable."""
     try:
         with open(path, "rb") as fh:
             head = fh.read(4096).decode("utf-8", "replace").lstrip("\ufeff")
     except OSError:
-        return None
+        return ""
     head = re.sub(r"/\*.*?\*/", " ", head, flags=re.S)
-    if "/*" in head:
-        head = head[: head.index("/*")]
-    tokens = head.split()
-    return tokens[0] if tokens else None
+    return head.split("/*", 1)[0]
 
 
 def is_instance_file(path) -> bool:
@@ -135,26 +133,17 @@ def is_instance_file(path) -> bool:
     path = Path(path)
     if not path.is_file() or path.suffix.lower() != ".txt":
         return False
-    first = _first_token(path)
-    if first is None:
-        return False
+    tokens = _head(path).split()
     try:
-        float(first)
-    except ValueError:
+        float(tokens[0])
+    except (IndexError, ValueError):
         return False
     return not is_solution_file(path)
 
 
 def is_solution_file(path) -> bool:
     """Whether ``path`` looks like an Agatz solution: an integer, then a line of four or more integers."""
-    path = Path(path)
-    try:
-        with open(path, "rb") as fh:
-            head = fh.read(4096).decode("utf-8", "replace").lstrip("\ufeff")
-    except OSError:
-        return False
-    head = re.sub(r"/\*.*?\*/", " ", head, flags=re.S)
-    lines = [ln.split() for ln in head.split("\n") if ln.strip()]
+    lines = [ln.split() for ln in _head(Path(path)).split("\n") if ln.strip()]
     if len(lines) < 2 or len(lines[0]) != 1 or not re.fullmatch(r"\d+", lines[0][0]):
         return False
     return len(lines[1]) >= 4 and all(re.fullmatch(r"-?\d+", t) for t in lines[1][:4])
@@ -252,7 +241,7 @@ def write_instance(instance: AgatzInstance, path) -> Path:
         lines.append("")
         lines.append(f"#MAXFLY {'Infinity' if math.isinf(instance.max_fly_m) else repr(float(instance.max_fly_m))}")
         lines.extend(f"#NOVISIT {i}" for i in instance.no_visit)
-    path.write_text("\n".join(lines) + "\n")
+    write_text_atomic(path, "\n".join(lines) + "\n")
     return path
 
 
@@ -585,5 +574,5 @@ def write_solution(solution: Solution, end_depot: int, path, total_cost_s: float
     if total_cost_s is not None:
         lines.append(f"/* Total cost : {float(total_cost_s)!r} */")
     path = Path(path)
-    path.write_text("\n".join(lines) + "\n")
+    write_text_atomic(path, "\n".join(lines) + "\n")
     return path

@@ -239,40 +239,38 @@ def _instance_of(path: Path) -> agatz.AgatzInstance:
     return agatz.read_instance(path.parent.parent / f"{agatz.instance_name(path)}.txt")
 
 
-def test_every_published_solution_reproduces_its_cost():
-    """Every solution file is feasible; where it states a total cost the evaluator gives it (rel. error ≤ 1e-9)."""
-    files = _solution_files()
-    assert len(files) > 1000
-    stated, worst, bad = 0, 0.0, []
-    for path in files:
+@pytest.fixture(scope="module")
+def published():
+    """Every published solution file: path -> (record, its evaluation)."""
+    out = {}
+    for path in _solution_files():
         inst = _instance_of(path)
         record = agatz.read_solution(path, inst.n_nodes)
-        ev = agatz.evaluate_solution(inst, record)
-        if not ev.feasible:
-            bad.append((path.name, ev.violations[:2]))
-        if record.total_cost_s is not None:
-            stated += 1
-            worst = max(worst, abs(ev.makespan_s - record.total_cost_s) / record.total_cost_s)
+        out[path] = (record, agatz.evaluate_solution(inst, record))
+    return out
+
+
+def test_every_published_solution_reproduces_its_cost(published):
+    """Every solution file is feasible; where it states a total cost the evaluator gives it (rel. error ≤ 1e-9)."""
+    assert len(published) > 1000
+    bad = [(p.name, ev.violations[:2]) for p, (_, ev) in published.items() if not ev.feasible]
+    errors = [abs(ev.makespan_s - r.total_cost_s) / r.total_cost_s for r, ev in published.values()
+              if r.total_cost_s is not None]
     assert not bad
-    assert stated == sum(1 for p in files if not p.name.endswith("-tsp.txt"))
-    assert worst <= 1e-9
+    assert len(errors) == sum(1 for p in published if not p.name.endswith("-tsp.txt"))
+    assert max(errors) <= 1e-9
 
 
-def test_drone_plans_beat_the_tsp_tours():
+def test_drone_plans_beat_the_tsp_tours(published):
     """An optimal TSP-D plan is never slower than the truck alone on the Concorde tour of the same instance."""
     pairs = 0
-    for path in _solution_files():
-        if not path.name.endswith("-DP.txt") or "-lim_" in path.name:
-            continue
+    for path, (record, _) in published.items():
         tsp = path.with_name(path.name.replace("-DP.txt", "-tsp.txt"))
-        if not tsp.is_file():
+        if not path.name.endswith("-DP.txt") or "-lim_" in path.name or tsp not in published:
             continue
-        inst = _instance_of(path)
-        tour = agatz.read_solution(tsp, inst.n_nodes)
+        tour, tour_ev = published[tsp]
         assert not tour.sorties and not tour.revisited
-        tsp_s = agatz.evaluate_solution(inst, tour).makespan_s
-        dp_s = agatz.read_solution(path, inst.n_nodes).total_cost_s
-        assert dp_s <= tsp_s * (1 + 1e-12)
+        assert record.total_cost_s <= tour_ev.makespan_s * (1 + 1e-12)
         pairs += 1
     assert pairs > 100
 
