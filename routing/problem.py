@@ -39,6 +39,27 @@ OBJECTIVES = ("makespan", "energy", "flight_time", "drones")
 take-off-to-touchdown time [s], number of based drones used."""
 
 
+def objective_names(value, error: type[SpecError] = SpecError) -> tuple[str, ...]:
+    """A lexicographic objective as a tuple of distinct names from :data:`OBJECTIVES`; ``error`` names the field."""
+    obj = (value,) if isinstance(value, str) else tuple(value)
+    if not obj:
+        raise error("objective", "give at least one objective")
+    for name in obj:
+        if name not in OBJECTIVES:
+            raise error("objective", f"unknown objective {name!r}; known: {', '.join(OBJECTIVES)}")
+    if len(set(obj)) != len(obj):
+        raise error("objective", f"repeats an objective: {obj}")
+    return obj
+
+
+def node_labels(value, n: int, error: type[SpecError] = SpecError) -> tuple[int, ...]:
+    """Labels of ``n`` nodes (default ``0..n-1``); ``error`` names the field."""
+    ids = tuple(range(n)) if value is None else tuple(int(i) for i in value)
+    if len(ids) != n:
+        raise error("node_ids", f"must have {n} entries, got {len(ids)}")
+    return ids
+
+
 @dataclass(frozen=True)
 class Rules:
     """Timing rules of launches, recoveries and endurance.
@@ -337,17 +358,11 @@ class Problem:
         if isinstance(self.horizon_s, bool) or not isinstance(self.horizon_s, (int, float, np.number)) \
                 or not self.horizon_s > 0:
             raise SpecError("horizon_s", f"must be positive, got {self.horizon_s!r}")
-        obj = (self.objective,) if isinstance(self.objective, str) else tuple(self.objective)
-        unknown = [o for o in obj if o not in OBJECTIVES]
-        if not obj or unknown or len(set(obj)) != len(obj):
-            raise SpecError("objective", f"must be distinct names from {', '.join(OBJECTIVES)}, got {obj}")
+        obj = objective_names(self.objective)
         if obj != ("makespan",) and self.truck_time_s is not None:
             raise SpecError("objective", f"problems with a truck are planned for makespan only, got {obj}")
         object.__setattr__(self, "objective", obj)
-        node_ids = tuple(range(size)) if self.node_ids is None else tuple(int(i) for i in self.node_ids)
-        if len(node_ids) != size:
-            raise SpecError("node_ids", f"must have {size} entries, got {len(node_ids)}")
-        object.__setattr__(self, "node_ids", node_ids)
+        object.__setattr__(self, "node_ids", node_labels(self.node_ids, size))
 
     # --- fleet ---------------------------------------------------------------------------------------
     @property

@@ -15,7 +15,6 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from functools import cached_property
-from typing import Literal
 
 import numpy as np
 
@@ -24,12 +23,8 @@ from truckdrone.energy.errors import SpecError
 from truckdrone.energy.models.base import EnergyModel
 from truckdrone.energy.specs import Drone
 from truckdrone.routing.legs import EARTH_RADIUS_M, distance_m, haversine_m
+from truckdrone.routing.problem import ServiceMode, node_labels, objective_names
 
-OBJECTIVES = ("makespan", "energy", "flight_time", "drones")
-"""Objective names: end of the last trip [s], total trip energy [J], total
-take-off-to-touchdown time [s] (ground waiting excluded), number of drones used."""
-
-ServiceMode = Literal["ground", "hover"]
 
 CACHED_MODELS = ("r2", "r3")
 """Models whose power the solvers cache per flight state (measured 1.7x faster on
@@ -163,7 +158,7 @@ class MultiTripProblem:
     horizon_s : float
         Every trip ends by this time [s] (default: none).
     objective : tuple of str
-        Lexicographic objective, names from :data:`OBJECTIVES`.
+        Lexicographic objective, names from :data:`truckdrone.routing.problem.OBJECTIVES`.
     coordinates : ndarray, shape (n + 1, 2), optional
         Node coordinates for reports and plots.
     node_ids : tuple of int, optional
@@ -215,24 +210,13 @@ class MultiTripProblem:
             if not isinstance(cls, DroneClass):
                 raise ProblemError(f"fleet[{k}]", f"must be a DroneClass, got {type(cls).__name__}")
             cls.validate(n, f"fleet[{k}]")
-        obj = tuple(self.objective) if not isinstance(self.objective, str) else (self.objective,)
-        if not obj:
-            raise ProblemError("objective", "give at least one objective")
-        for name in obj:
-            if name not in OBJECTIVES:
-                raise ProblemError("objective", f"unknown objective {name!r}; known: {', '.join(OBJECTIVES)}")
-        if len(set(obj)) != len(obj):
-            raise ProblemError("objective", f"repeats an objective: {obj}")
-        object.__setattr__(self, "objective", obj)
+        object.__setattr__(self, "objective", objective_names(self.objective, ProblemError))
         if self.coordinates is not None:
             coords = np.asarray(self.coordinates, dtype=float)
             if coords.shape != (n, 2):
                 raise ProblemError("coordinates", f"must have shape ({n}, 2), got {coords.shape}")
             object.__setattr__(self, "coordinates", coords)
-        ids = tuple(range(n)) if self.node_ids is None else tuple(int(i) for i in self.node_ids)
-        if len(ids) != n:
-            raise ProblemError("node_ids", f"must have {n} entries, got {len(ids)}")
-        object.__setattr__(self, "node_ids", ids)
+        object.__setattr__(self, "node_ids", node_labels(self.node_ids, n, ProblemError))
 
     @property
     def n_customers(self) -> int:
