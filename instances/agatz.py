@@ -4,7 +4,7 @@ N. Agatz, P. Bouman and M. Schmidt, *Optimization approaches for the
 traveling salesman problem with drone*, Transportation Science 52(4) (2018)
 965–981; P. Bouman, N. Agatz and M. Schmidt, *Dynamic programming approaches
 for the traveling salesman problem with drone*, Networks 72 (2018) 528–542.
-Format (``docs/formats.md``, section Agatz):
+Format (``docs/formats.md`` §"Agatz TSP-D files"):
 
 * an **instance** file holds, after removing every ``/* … */`` comment (which
   may span lines): the truck's cost factor per unit of Euclidean distance, the
