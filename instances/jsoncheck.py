@@ -146,25 +146,32 @@ def _kind(value) -> str:
     return "an object"
 
 
-def to_json_value(x):
-    """Plain JSON values: numpy scalars and arrays to Python, ∞ to ``null``."""
+def to_json_value(x, all_non_finite_null: bool = False):
+    """Plain JSON values: numpy scalars and arrays to Python, +∞ to ``null``.
+
+    The one JSON sanitiser of the package.  Files keep NaN and −∞ out
+    (``ValueError``); reports (``all_non_finite_null``, the command line's
+    ``--json``) write every non-finite number as ``null``.
+    """
     if isinstance(x, np.ndarray):
-        return [to_json_value(v) for v in x.tolist()]
+        x = x.tolist()
     if isinstance(x, (list, tuple)):
-        return [to_json_value(v) for v in x]
+        return [to_json_value(v, all_non_finite_null) for v in x]
     if isinstance(x, dict):
-        return {str(k): to_json_value(v) for k, v in x.items()}
+        return {str(k): to_json_value(v, all_non_finite_null) for k, v in x.items()}
     if isinstance(x, (bool, np.bool_)):
         return bool(x)
     if isinstance(x, (int, np.integer)):
         return int(x)
     if isinstance(x, (float, np.floating)):
         x = float(x)
-        if math.isinf(x) and x > 0:
+        if math.isfinite(x):
+            return x
+        if all_non_finite_null or (math.isinf(x) and x > 0):
             return None
-        if not math.isfinite(x):
-            raise ValueError(f"cannot write {x} as JSON")
-        return x
+        raise ValueError(f"cannot write {x} as JSON")
+    if isinstance(x, np.generic):
+        return x.item()
     return x
 
 
