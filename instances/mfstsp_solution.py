@@ -16,7 +16,8 @@ from pathlib import Path
 
 from truckdrone.energy.errors import InputError
 from truckdrone.instances.atomic import write_text_atomic
-from truckdrone.instances.errors import FormatError, SolutionError, parse_number, require_file
+from truckdrone.energy.errors import FormatError, SolutionError
+from truckdrone.instances.fields import parse_number, require_file
 from truckdrone.instances.mfstsp import ETYPES, fmt_hms
 from truckdrone.routing.problem import Problem
 from truckdrone.routing.solution import Evaluation, Solution, Sortie
@@ -275,6 +276,9 @@ def write_solution(path, problem: Problem, solution: Solution, evaluation: Evalu
     """Write an evaluated plan as a ``tbl_solutions`` file (atomically: nothing is left on error)."""
     if evaluation.schedule is None:
         raise InputError("cannot write an mFSTSP solution file for a plan without a schedule")
+    if any(s.launch == s.recovery for s in solution.sorties):
+        raise InputError("cannot write an mFSTSP solution file for a plan with round trips (a sortie recovered "
+                         "at its launch stop): the tbl_solutions layout has none")
     path = Path(path)
     rules = problem.rules
     lines = [", ".join(HEADER_FIELDS) + " ",

@@ -90,3 +90,13 @@ def test_two_drones_round_trips_at_one_stop_overlap():
     both = max(0.5 * 2 * 30.0, 0.5 * 2 * math.hypot(100, 40))
     assert ev.feasible, ev.violations
     assert ev.makespan_s == pytest.approx(100.0 + both + 100.0)
+
+
+def test_round_trips_cannot_go_to_murray_and_raj_files(tmp_path):
+    from truckdrone.energy.errors import InputError
+    from truckdrone.instances.mfstsp_solution import write_solution
+
+    problem = _problem()
+    with pytest.raises(InputError, match="round trips"):
+        write_solution(tmp_path / "tbl_solutions.csv", problem, LOOP, evaluate(problem, LOOP))
+    assert not (tmp_path / "tbl_solutions.csv").exists()
