@@ -36,6 +36,7 @@ from truckdrone.benchmarks.sweep import run_sweep
 from truckdrone.benchmarks.zhang_quotes import LARGE, PAPER_MODELS, SMALL, as_computed, quote_rows
 from truckdrone.energy import get_model, model_names, preset
 from truckdrone.energy.errors import InputError
+from truckdrone.instances.atomic import open_output, write_text_atomic
 from truckdrone.energy.registry import model_class
 
 DRONES = (SMALL, LARGE)
@@ -157,7 +158,8 @@ def plot_figures(frame: pd.DataFrame, out_dir: Path) -> list[Path]:
         ax.legend(fontsize=8, ncol=2, title="* not in the paper's figure", title_fontsize=7)
         suffix = "" if variant == "stated" else "_as_computed"
         path = out_dir / f"fig{fig_no:02d}_{quantity}_{curve}_{size}{suffix}.png"
-        fig.savefig(path, dpi=110)
+        with open_output(path, binary=True) as fh:
+            fig.savefig(fh, dpi=110, format="png")
         plt.close(fig)
         paths.append(path)
     return paths
@@ -214,7 +216,7 @@ def report(frame: pd.DataFrame, skipped: dict, out_dir: Path) -> tuple[Path, lis
     ]
     text += [f"- `{name}` on {drone}: {why}" for drone, reasons in skipped.items() for name, why in reasons.items()]
     path = out_dir / "atlas.md"
-    path.write_text("\n".join(text) + "\n", encoding="utf-8")
+    write_text_atomic(path, "\n".join(text) + "\n")
     return path, quotes
 
 

@@ -44,6 +44,7 @@ from truckdrone.benchmarks.cli import benchmark_main
 from truckdrone.benchmarks.data import locate, missing, note
 from truckdrone.benchmarks.sweep import run_sweep
 from truckdrone.energy.errors import InputError
+from truckdrone.instances.atomic import write_text_atomic
 from truckdrone.instances import mfstsp, murray_chu
 from truckdrone.instances.mfstsp_solution import read_solution
 from truckdrone.routing.evaluate import evaluate
@@ -264,7 +265,7 @@ def write_report(frame: pd.DataFrame, summary: dict, path: Path) -> Path:
                          f"{_fmt(r.objective_s / 60, 6)} | {_fmt(r.bound_s / 60, 6)} | {_fmt(r.runtime_s, 2)} | "
                          f"{_fmt(r.ref_objective_s / 60, 6)} | {_fmt(r.delta_s / 60, 6)} |")
         lines.append("")
-    path.write_text("\n".join(lines))
+    write_text_atomic(path, "\n".join(lines))
     return path
 
 

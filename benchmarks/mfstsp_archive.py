@@ -32,6 +32,7 @@ from pathlib import Path
 
 from truckdrone.benchmarks.data import add_data_argument, note, require
 from truckdrone.energy.errors import InputError
+from truckdrone.instances.atomic import open_output, write_text_atomic
 
 DEFAULT_TIME_LIMIT_S = {8: 2.0, 10: 2.0, 25: 10.0, 50: 25.0, 100: 45.0}
 """Search time per run by number of customers [s] (model building and the final evaluation come on top)."""
@@ -207,7 +208,7 @@ def write(runs: list[Run], out: Path) -> None:
     """``mfstsp_archive.csv`` (one row per run) and ``mfstsp_archive.md`` (summary and runs)."""
     out.mkdir(parents=True, exist_ok=True)
     fields = list(asdict(runs[0]).keys()) if runs else list(Run.__dataclass_fields__)
-    with open(out / "mfstsp_archive.csv", "w", newline="") as fh:
+    with open_output(out / "mfstsp_archive.csv", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=fields)
         w.writeheader()
         for r in runs:
@@ -233,7 +234,7 @@ def write(runs: list[Run], out: Path) -> None:
         lines.append("| " + " | ".join(_fmt(x) for x in (r.problem, r.customers, r.vehicle, r.uavs, r.makespan_s,
                      r.ip_s, r.heuristic_s, r.bound_s, r.gap_ip_pct, r.gap_heuristic_pct, r.attainable_pct,
                      r.runtime_s, r.drone_customers)) + " |")
-    (out / "mfstsp_archive.md").write_text("\n".join(lines) + "\n")
+    write_text_atomic(out / "mfstsp_archive.md", "\n".join(lines) + "\n")
 
 
 def _ints(text: str) -> list[int]:

@@ -48,6 +48,7 @@ from truckdrone.benchmarks.data import locate, missing, note
 from truckdrone.benchmarks.multitrip_cross import cross_evaluate, cross_frame, report_lines
 from truckdrone.benchmarks.pyvrp_relaxed import pyvrp_available, pyvrp_row
 from truckdrone.benchmarks.sweep import run_sweep
+from truckdrone.instances.atomic import open_output, write_text_atomic
 
 MODELS = ("rh", "linear", "ld", "r3", "liu", "mfstsp-nonlinear", "tseng", "fixed-range")
 """Energy models every generated instance is solved under."""
@@ -201,7 +202,7 @@ def _report(results: pd.DataFrame, rates: pd.DataFrame, cross: pd.DataFrame, pat
              "its trips re-checked with the true model.", "", pyvrp, "",
              _table(results.reindex(columns=cols)), "", *report_lines(cross),
              "## Trip energy checks per second", "", _table(rates), ""]
-    path.write_text("\n".join(lines))
+    write_text_atomic(path, "\n".join(lines))
 
 
 def _table(frame: pd.DataFrame) -> str:
@@ -226,7 +227,8 @@ def _plot(results: pd.DataFrame, path: Path) -> None:
     ax.legend()
     ax.tick_params(axis="x", rotation=30)
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    with open_output(path, binary=True) as fh:
+        fig.savefig(fh, dpi=120, format="png")
     plt.close(fig)
 
 
@@ -239,9 +241,11 @@ def run(out_dir="benchmarks/out/multitrip", quick: bool = False, workers: int = 
     results = run_sweep(table, task, out / "multitrip.csv", validate=validate, workers=workers,
                         executor=executor, scheduler=scheduler, desc="multitrip")
     rates = check_rate(quick)
-    rates.to_csv(out / "multitrip_checks.csv", index=False)
+    with open_output(out / "multitrip_checks.csv", newline="") as fh:
+        rates.to_csv(fh, index=False)
     cross = cross_frame(results)
-    cross.to_csv(out / "multitrip_cross.csv", index=False)
+    with open_output(out / "multitrip_cross.csv", newline="") as fh:
+        cross.to_csv(fh, index=False)
     _report(results, rates, cross, out / "multitrip.md")
     _plot(results, out / "multitrip_makespan.png")
     return {"csv": str(out / "multitrip.csv"), "report": str(out / "multitrip.md"), "cases": len(results),

@@ -8,6 +8,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from truckdrone.instances.atomic import open_output, write_text_atomic
+
 KEY = ["problem", "vehicles", "n_uavs", "planner"]
 """Columns that identify one planning situation (plans under different models are compared within it)."""
 
@@ -191,7 +193,7 @@ def write_report(summary: dict, path: Path, reference: str) -> Path:
         "",
     ]
     path = Path(path)
-    path.write_text("\n".join(text), encoding="utf-8")
+    write_text_atomic(path, "\n".join(text))
     return path
 
 
@@ -217,7 +219,8 @@ def plot_all(summary: dict, out_dir: Path, reference: str) -> list[Path]:
     ax.set(xlabel="evaluated under", ylabel="planned under", title="share of sorties over their endurance")
     fig.colorbar(im, ax=ax, shrink=0.8)
     paths.append(out_dir / "feasibility_matrix.png")
-    fig.savefig(paths[-1], dpi=110)
+    with open_output(paths[-1], binary=True) as fh:
+        fig.savefig(fh, dpi=110, format="png")
     plt.close(fig)
 
     b = summary["by_plan"]
@@ -234,7 +237,8 @@ def plot_all(summary: dict, out_dir: Path, reference: str) -> list[Path]:
         ax.set_xticks(x, b["plan_model"], rotation=40, ha="right")
         ax.grid(alpha=0.3, axis="y")
     paths.append(out_dir / "makespan_drone_share.png")
-    fig.savefig(paths[-1], dpi=110)
+    with open_output(paths[-1], binary=True) as fh:
+        fig.savefig(fh, dpi=110, format="png")
     plt.close(fig)
 
     fig, ax = plt.subplots(figsize=(8, 4.2), constrained_layout=True)
@@ -246,6 +250,7 @@ def plot_all(summary: dict, out_dir: Path, reference: str) -> list[Path]:
     ax.legend()
     ax.grid(alpha=0.3, axis="y")
     paths.append(out_dir / "energy_per_delivery.png")
-    fig.savefig(paths[-1], dpi=110)
+    with open_output(paths[-1], binary=True) as fh:
+        fig.savefig(fh, dpi=110, format="png")
     plt.close(fig)
     return paths

@@ -31,6 +31,7 @@ from truckdrone.benchmarks.cli import benchmark_main
 from truckdrone.benchmarks.sweep import run_sweep
 from truckdrone.energy import get_model, preset
 from truckdrone.energy.errors import InputError
+from truckdrone.instances.atomic import write_text_atomic
 from truckdrone.energy.sustainability import (DIESEL_VAN, DIESEL_VAN_PHASE, E_TRICYCLE, E_TRUCK, E_VAN, FIGLIOZZI_FACTORS,
                                    FIGLIOZZI_FACTORS_AS_PRINTED, MD4_3000, TABLE4_SCENARIOS, TABLE9_RANGE_KM,
                                    TABLE9_UTILIZATION, TRICYCLE_PHASE, CPFHAssumptions, breakeven_table,
@@ -186,7 +187,7 @@ def run(out_dir, quick: bool = False, workers: int = 1, executor: str = "local",
             lines.append(f"| {r['quantity']} | {unit} | {paper} | {r['ours']:.4g} | {ratio} |")
         lines.append("")
     md = out_dir / "sustainability.md"
-    md.write_text("\n".join(lines), encoding="utf-8")
+    write_text_atomic(md, "\n".join(lines))
     compared = frame["ratio"].dropna()
     return {"csv": str(out_dir / "sustainability.csv"), "report": str(md), "values": len(frame),
             "compared": len(compared), "within_1_percent": int(((compared - 1).abs() <= 0.01).sum()),

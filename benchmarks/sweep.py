@@ -38,7 +38,6 @@ from __future__ import annotations
 
 import concurrent.futures as cf
 import multiprocessing
-import os
 import sys
 import time
 import traceback
@@ -49,6 +48,7 @@ from typing import Callable, Iterable
 import pandas as pd
 
 from truckdrone.energy.errors import InputError
+from truckdrone.instances.atomic import open_output
 
 CASE_ID = "case_id"
 """Name of the case identifier column."""
@@ -140,18 +140,19 @@ class _CsvSink:
 
     def write(self, frame: pd.DataFrame) -> None:
         if self.columns is None:
-            frame.to_csv(self.path, index=False)
+            with open_output(self.path, newline="") as fh:
+                frame.to_csv(fh, index=False)
             self.columns = list(frame.columns)
             return
         new = [c for c in frame.columns if c not in self.columns]
         if not new:
-            frame.reindex(columns=self.columns).to_csv(self.path, mode="a", header=False, index=False)
+            with open_output(self.path, newline="", append=True) as fh:
+                frame.reindex(columns=self.columns).to_csv(fh, header=False, index=False)
             return
         old = pd.read_csv(self.path, dtype={CASE_ID: str})
         merged = pd.concat([old, frame], ignore_index=True)
-        tmp = self.path.with_suffix(self.path.suffix + ".tmp")
-        merged.to_csv(tmp, index=False)
-        os.replace(tmp, self.path)
+        with open_output(self.path, newline="") as fh:
+            merged.to_csv(fh, index=False)
         self.columns = list(merged.columns)
 
 

@@ -29,6 +29,7 @@ import sys
 from pathlib import Path
 
 from truckdrone.instances import agatz
+from truckdrone.instances.atomic import open_output, write_text_atomic
 from truckdrone.routing.evaluate import evaluate
 from truckdrone.routing.fstsp.exact import solve_exact
 
@@ -123,14 +124,14 @@ def main(argv=None) -> int:
         row = run_case(path, args.time_limit)
         rows.append(row)
         new = not csv_path.is_file()
-        with open(csv_path, "a", newline="") as fh:
+        with open_output(csv_path, newline="", append=True) as fh:
             writer = csv.DictWriter(fh, fieldnames=list(row))
             if new:
                 writer.writeheader()
             writer.writerow(row)
         print(f"{row['instance']}: {row['status']} {row['objective_s']:.6f} s (published {row['published_s']}) "
               f"in {row['runtime_s']:.2f} s", file=sys.stderr)
-    (args.out / "tspd_exact.md").write_text(summary(rows))
+    write_text_atomic(args.out / "tspd_exact.md", summary(rows))
     print(summary(rows))
     return 0
 

@@ -4,9 +4,11 @@ from __future__ import annotations
 
 from truckdrone.cli.energy_tasks_cmd import add_tasks_parser
 from truckdrone.cli.model_args import build_model, parse_params
+from truckdrone.cli.output import add_no_clobber, check_outputs, check_png
 from truckdrone.energy import model_info, preset, preset_names
 from truckdrone.energy.errors import SpecError
 from truckdrone.energy.presets import _PRESETS
+from truckdrone.instances.atomic import open_output
 
 
 def add_parser(sub) -> None:
@@ -88,6 +90,7 @@ def _add_plot(esub) -> None:
     q.add_argument("--drone", required=True)
     q.add_argument("--models", default="ld,rh,r2,r3,liu,tseng,linear")
     q.add_argument("--out", required=True, help="PNG file")
+    add_no_clobber(q)
     q.add_argument("--json", action="store_true")
     q.set_defaults(func=cmd_plot)
 
@@ -95,8 +98,11 @@ def _add_plot(esub) -> None:
 def cmd_plot(args):
     from truckdrone.energy.plotting import plot_epm_and_range
 
+    check_outputs({"--out": args.out})
+    check_png(args.out, "--out")
     names = [n.strip() for n in args.models.split(",") if n.strip()]
     p = preset(args.drone)
     models = [build_model(n, args.drone)[0] for n in names]
-    path = plot_epm_and_range(models, p, args.out)
-    return {"plot": str(path), "models": names, "drone": p.name}
+    with open_output(args.out, binary=True) as fh:
+        plot_epm_and_range(models, p, fh)
+    return {"plot": args.out, "models": names, "drone": p.name}

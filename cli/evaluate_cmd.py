@@ -5,6 +5,8 @@ from __future__ import annotations
 from pathlib import Path
 
 from truckdrone.cli.loading import FORMATS, load_problem, load_solution, solution_problem_options
+from truckdrone.cli.output import add_no_clobber, check_outputs, check_png
+from truckdrone.instances.atomic import open_output
 from truckdrone.routing.evaluate import evaluate
 from truckdrone.routing.report import schedule_text, summary
 
@@ -30,6 +32,7 @@ def add_parser(sub) -> None:
     _common(q)
     q.add_argument("--solution", required=True)
     q.add_argument("--plot", default=None, help="PNG map of the truck route and sorties")
+    add_no_clobber(q)
     q.set_defaults(func=cmd_show)
 
 
@@ -66,6 +69,8 @@ def cmd_evaluate(args):
 
 
 def cmd_show(args):
+    check_outputs({"--plot": args.plot})
+    check_png(args.plot)
     path = Path(args.solution)
     problem = _problem_for(args, path)
     solution = load_solution(path, problem)
@@ -75,7 +80,9 @@ def cmd_show(args):
     if args.plot:
         from truckdrone.routing.plotting import plot_solution
 
-        doc["plot"] = str(plot_solution(problem, solution, args.plot))
+        with open_output(args.plot, binary=True) as fh:
+            plot_solution(problem, solution, fh)
+        doc["plot"] = args.plot
     if args.json:
         return doc
     text = schedule_text(problem, ev)

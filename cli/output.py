@@ -1,27 +1,18 @@
-"""Printing results: JSON documents or readable text."""
+"""Printing results (JSON documents or readable text) and checking output paths before work starts."""
 
 from __future__ import annotations
 
 import json
 import math
+import os
 import sys
+from pathlib import Path
 
 import numpy as np
 
-
-def to_jsonable(obj):
-    """Convert numpy scalars/arrays and non-finite floats into JSON-safe values."""
-    if isinstance(obj, dict):
-        return {str(k): to_jsonable(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [to_jsonable(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return to_jsonable(obj.tolist())
-    if isinstance(obj, np.generic):
-        return to_jsonable(obj.item())
-    if isinstance(obj, float) and not math.isfinite(obj):
-        return None
-    return obj
+from truckdrone.energy.errors import InputError
+from truckdrone.instances.atomic import OutputError, check_output
+from truckdrone.instances.jsoncheck import to_json_value
 
 
 def emit(result, as_json: bool) -> None:
@@ -36,7 +27,7 @@ def emit(result, as_json: bool) -> None:
     else:
         text = None
     if as_json:
-        json.dump(to_jsonable(result), sys.stdout, indent=2)
+        json.dump(to_json_value(result, all_non_finite_null=True), sys.stdout, indent=2)
         sys.stdout.write("\n")
         return
     if text is not None:
@@ -62,3 +53,42 @@ def _line(row):
     if isinstance(row, dict):
         return "  ".join(f"{k}={_fmt(v)}" for k, v in row.items())
     return str(row)
+
+
+def check_outputs(outputs: dict) -> None:
+    """Refuse, before any work, outputs that could not be written or that name one file twice.
+
+    Parameters
+    ----------
+    outputs : dict
+        Option name (``"--out"``) → path given, or None when the option is absent.
+
+    Raises
+    ------
+    OutputError
+        A path is an input of the run, a folder, a block device, an existing
+        file under ``--no-clobber``, or the same file as another output.
+    """
+    seen: dict[str, str] = {}
+    for option, path in outputs.items():
+        if path is None:
+            continue
+        check_output(path)
+        real = os.path.realpath(path)
+        if os.path.exists(real) and not os.path.isfile(real):
+            continue  # a device or FIFO may take several outputs
+        if real in seen:
+            raise OutputError(path, f"given to both {seen[real]} and {option}; give each output its own file")
+        seen[real] = option
+
+
+def add_no_clobber(parser) -> None:
+    """The ``--no-clobber`` option of a command that writes files."""
+    parser.add_argument("--no-clobber", action="store_true",
+                        help="refuse to replace an existing output file (devices and FIFOs are still written to)")
+
+
+def check_png(path, option: str = "--plot") -> None:
+    """Refuse an image path whose suffix names another format than PNG (before any work)."""
+    if path is not None and Path(path).suffix and Path(path).suffix.lower() != ".png":
+        raise InputError(f"{option} {path}: maps are written as PNG; give a .png file name")

@@ -6,8 +6,10 @@ import math
 import sys
 
 from truckdrone.cli.loading import FORMATS, load_problem
+from truckdrone.cli.output import add_no_clobber, check_outputs, check_png
 from truckdrone.energy.errors import InputError
 from truckdrone.instances import write_solution
+from truckdrone.instances.atomic import open_output
 from truckdrone.routing.report import summary
 from truckdrone.routing.solve import solve
 from truckdrone.routing.stop import MaxRuntime
@@ -30,6 +32,7 @@ def add_parser(sub) -> None:
     q.add_argument("--out", default=None, help="write the solution as truckdrone JSON")
     q.add_argument("--write-mfstsp-solution", default=None, help="write Murray & Raj's tbl_solutions layout")
     q.add_argument("--plot", default=None, help="PNG map of the plan")
+    add_no_clobber(q)
     q.add_argument("--bound", type=float, default=None, metavar="S",
                    help="also compute a lower bound on the makespan (routing.fstsp.bound), CP-SAT limited to S s")
     q.add_argument("--quiet", action="store_true", help="no progress on stderr")
@@ -77,6 +80,8 @@ def cmd_solve(args):
         raise InputError(f"--time-limit must be positive, got {args.time_limit}")
     if args.bound is not None and not args.bound > 0:
         raise InputError(f"--bound must be a positive time limit [s], got {args.bound}")
+    check_outputs({"--out": args.out, "--write-mfstsp-solution": args.write_mfstsp_solution, "--plot": args.plot})
+    check_png(args.plot)
     problem = load_problem(args.problem, args.format, args.vehicles, args.drones, args.energy,
                            args.endurance_min, args.rules, drones_only=args.problem_kind == "multitrip")
     if args.problem_kind == "fstsp" and len(problem.uavs) != 1:
@@ -141,8 +146,9 @@ def cmd_solve(args):
     if args.plot:
         from truckdrone.routing.plotting import plot_solution
 
-        doc["plot"] = str(plot_solution(problem, solution, args.plot,
-                                        title=f"{problem.name}: {result.objective_s:.1f} s"))
+        with open_output(args.plot, binary=True) as fh:
+            plot_solution(problem, solution, fh, title=f"{problem.name}: {result.objective_s:.1f} s")
+        doc["plot"] = args.plot
     if args.json:
         return doc
     from truckdrone.routing.report import schedule_text

@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+import os
+from typing import IO
 from pathlib import Path
 
 import numpy as np
 
 
-def plot_epm_and_range(models, preset, out, payloads_kg=None, speeds_m_s=None) -> Path:
+def plot_epm_and_range(models, preset, out, payloads_kg=None, speeds_m_s=None) -> Path | IO[bytes]:
     """Draw E_pm (round trip, loaded out / empty back) and range against payload and airspeed.
 
     Parameters
@@ -16,8 +18,9 @@ def plot_epm_and_range(models, preset, out, payloads_kg=None, speeds_m_s=None) -
         Models of one drone.
     preset : energy.presets.Preset
         Supplies the battery for the range and the nominal operating point.
-    out : str or Path
-        PNG file to write.
+    out : str, Path or binary file
+        PNG file to write, or an open binary file to write the PNG to
+        (the command line hands one from ``instances.atomic.open_output``).
     payloads_kg, speeds_m_s : array_like, optional
         Grids [kg], [m/s]; default 0–1.5 × the max-payload-or-nominal and 1–30 m/s.
     """
@@ -49,7 +52,6 @@ def plot_epm_and_range(models, preset, out, payloads_kg=None, speeds_m_s=None) -
     for ax in axes.flat:
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
-    out = Path(out)
-    fig.savefig(out, dpi=110)
+    fig.savefig(out, dpi=110, format="png")
     plt.close(fig)
-    return out
+    return Path(out) if isinstance(out, (str, os.PathLike)) else out

@@ -32,6 +32,7 @@ from truckdrone.routing.problem import Problem
 from truckdrone.routing.views import problem_of
 from truckdrone.energy import Battery, get_model, preset
 from truckdrone.energy.errors import InputError
+from truckdrone.instances.atomic import write_text_atomic
 from truckdrone.instances.errors import FormatError
 from truckdrone.routing.multitrip.problem import DroneClass, MultiTripProblem, legs_from_points
 
@@ -130,7 +131,7 @@ def read_multitrip_json(path) -> MultiTripProblem:
 def write_multitrip_json(problem_doc: dict, path) -> None:
     """Write a problem document (the dict layout above) after checking that it reads back."""
     path = Path(path)
-    path.write_text(json.dumps({"format": FORMAT, "version": 1, **problem_doc}, indent=1))
+    write_text_atomic(path, json.dumps({"format": FORMAT, "version": 1, **problem_doc}, indent=1))
     read_multitrip_json(path)
 
 

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+from typing import IO
 from pathlib import Path
 
 import numpy as np
@@ -10,7 +12,7 @@ from truckdrone.routing.problem import Problem
 from truckdrone.routing.solution import Solution
 
 
-def plot_solution(problem: Problem, solution: Solution, out, title: str | None = None) -> Path:
+def plot_solution(problem: Problem, solution: Solution, out, title: str | None = None) -> Path | IO[bytes]:
     """Draw the truck route (solid) and the sorties (dashed, one colour per drone) to a PNG.
 
     Parameters
@@ -18,8 +20,9 @@ def plot_solution(problem: Problem, solution: Solution, out, title: str | None =
     problem : Problem
         Must carry coordinates ((lat, lon) degrees or (x, y) metres).
     solution : Solution
-    out : str or Path
-        PNG file.
+    out : str, Path or binary file
+        PNG file, or an open binary file to write the PNG to (the command
+        line hands one from ``instances.atomic.open_output``).
     title : str, optional
     """
     import matplotlib
@@ -61,7 +64,6 @@ def plot_solution(problem: Problem, solution: Solution, out, title: str | None =
         ax.set(xlabel="x [m]", ylabel="y [m]")
     ax.legend(fontsize=8, loc="best")
     ax.set_aspect("equal", adjustable="datalim")
-    out = Path(out)
-    fig.savefig(out, dpi=110)
+    fig.savefig(out, dpi=110, format="png")
     plt.close(fig)
-    return out
+    return Path(out) if isinstance(out, (str, os.PathLike)) else out
