@@ -126,9 +126,12 @@ def check_against_problem(doc: dict, solution: Solution, problem: Problem, path)
         for m, c in enumerate(s.customers):
             node_ok(c, f"{key}.customers[{m}]")
         node_ok(s.recovery, f"{key}.recovery")
-        if s.launch in position and s.recovery in position and position[s.recovery] <= position[s.launch]:
+        if s.launch in position and s.recovery in position and position[s.recovery] < position[s.launch]:
             raise SolutionError(path, f"drone {s.drone} is recovered at node {s.recovery} before it is launched "
                                       f"at node {s.launch} (truck route order)", field=f"{key}.recovery")
+        if s.launch == s.recovery and not problem.rules.allow_return_to_launch:
+            raise SolutionError(path, f"drone {s.drone} is recovered at its launch node {s.launch}, which rules "
+                                      f"{problem.rules.name} do not allow", field=f"{key}.recovery")
     for k, t in enumerate(solution.trips):
         key = f"trips[{k}]"
         if t.drone not in ids:

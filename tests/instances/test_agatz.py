@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import re
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -14,7 +15,7 @@ from tests.conftest import DATA, shared_path
 from truckdrone import instances
 from truckdrone.energy.errors import InputError
 from truckdrone.instances import agatz
-from truckdrone.instances.errors import FormatError, SolutionError
+from truckdrone.energy.errors import FormatError, SolutionError
 from truckdrone.routing.evaluate import evaluate
 from truckdrone.routing.solution import Solution, Sortie
 
@@ -300,3 +301,15 @@ def test_revisiting_plans_need_expanding():
     assert expanded.n_nodes == len(original) and original[0] == 0
     ev = agatz.evaluate_solution(inst, record)
     assert ev.feasible and ev.makespan_s == pytest.approx(record.total_cost_s, rel=1e-12)
+
+
+def test_round_trips_survive_our_json_solution_files(tmp_path):
+    from truckdrone.instances import json_solution
+
+    problem = agatz.read_problem(_write(tmp_path, INSTANCE))
+    plan = Solution((0, 2, 4), (Sortie(1, 0, (1,), 2), Sortie(1, 2, (3,), 2)))
+    path = json_solution.write_solution(tmp_path / "plan.json", plan, problem, evaluate(problem, plan))
+    assert json_solution.read_solution(path, problem).solution == plan
+    with pytest.raises(SolutionError, match=r"recovered at its launch node 2, which rules mfstsp do not allow"):
+        json_solution.read_solution(path, problem.with_rules(replace(problem.rules, name="mfstsp",
+                                                                     allow_return_to_launch=False)))
