@@ -149,6 +149,17 @@ register_preset(Preset(
     "battery not published: Zhang Table C.1"))
 
 register_preset(Preset(
+    "cheng-2020",
+    Drone(name="cheng-2020", body_mass_kg=1.5, battery_mass_kg=1.5, payload_kg=0.0, max_payload_kg=1.5,
+          n_rotors=6, rotor_area_m2=0.0064, efficiency=1.0, cruise_speed_m_s=10.0, cruise_altitude_m=0.0),
+    Battery(capacity_j=0.27 * 3.6e6),
+    Environment(air_density_kg_m3=1.204, gravity_m_s2=9.81),
+    "Cheng, Adulyasak & Rousseau (2020) Sec. 5.1 and Appendix B, Set A: frame W = 1.5 kg, battery m = 1.5 kg, "
+    "largest payload per trip Q = 1.5 kg, h = 6 rotors of disc 0.0064 m2, rho = 1.204 kg/m3, g = 9.81, "
+    "battery 0.27 kWh; level flight only (cruise altitude 0: no climb or descent), 10 m/s on coordinates in "
+    "units of 10 m, so an arc's time in s equals its length in coordinate units"))
+
+register_preset(Preset(
     "tseng-solo",
     Drone(name="tseng-solo", body_mass_kg=1.5, battery_mass_kg=0.5, payload_kg=0.5, max_payload_kg=0.5,
           n_rotors=4, cruise_speed_m_s=5.0),

@@ -7,21 +7,17 @@ function: formulation and exact algorithm*, Transportation Research Part B
 ready due`` for nodes 0 (depot, its due time the horizon), 1..n, n + 1 (the
 depot again).
 
-Their arc energy is P(q)·t with P(q) = k (W + m + q)^{3/2}, the hover-power
-model ``rh`` of Dorling et al. (2017) (:class:`energy.models.dorling.RotorcraftHover`).
-The paper's parameter table is not in the data; the values assumed here
-(all keyword arguments of :func:`read_cheng`, documented in
-``docs/formats.md``) are:
-
-* frame W = 1.5 kg, battery m = 1.5 kg, h = 6 rotors of disc area
-  ζ = 0.0064 m² each, air density ρ = 1.204 kg/m³, g = 9.81 m/s², η = 1;
-* battery 0.27 kWh (972 kJ), all of it usable;
-* payload capacity 2.0 kg per trip, no limit on parcels per trip;
-* the time of an arc equals the Euclidean distance between its nodes in
-  seconds (coordinates read as units of 10 m flown at 10 m/s); no climb or
-  descent (cruise altitude 0: the arc energy is P(q) × arc time, as in the paper);
-* no service time, no turnaround between trips; an early drone lands and
-  waits for the window at no energy.
+The reader builds the paper's model by default (``docs/multitrip.md``
+§"Cheng et al.'s model"): the drone, battery and air of preset
+``cheng-2020`` (W = m = Q = 1.5 kg, h = 6 rotors of 0.0064 m², ρ = 1.204
+kg/m³, g = 9.81 m/s², σ = 0.27 kWh), level flight only, an arc's time in s
+equal to its Euclidean length in coordinate units (one unit is 10 m flown at
+10 m/s), no service time, no turnaround, early drones wait on the ground at
+no energy, hard windows on the start of service, the depot's due time as
+the horizon, ``DroneNum`` drones, and δ = 360 $/kWh for the ``energy-cost``
+objective.  Energy: ``rh``, P(q) = k (W + m + q)^{3/2} with
+k = sqrt(g³ / (2 ρ ς h)), or ``linear`` with the paper's α = 0.217 kW/kg and
+β = 0.185 kW on the battery and payload mass, P = α (m + q) + β.
 """
 
 from __future__ import annotations
@@ -30,45 +26,60 @@ from pathlib import Path
 
 import numpy as np
 
+from truckdrone.energy import get_model, preset as drone_preset
+from truckdrone.energy.errors import FormatError
+from truckdrone.instances.fields import parse_number
+from truckdrone.routing.multitrip.problem import DroneClass, MultiTripProblem
 from truckdrone.routing.problem import Problem
 from truckdrone.routing.views import problem_of
-from truckdrone.energy import Battery, Drone, Environment, get_model
-from truckdrone.instances.errors import FormatError, parse_number
-from truckdrone.routing.multitrip.problem import DroneClass, MultiTripProblem
 
 COLUMNS = ["node", "x", "y", "demand", "ready", "due"]
 
+PRESET = "cheng-2020"
+"""The drone preset of the paper's Set A (``energy.presets``)."""
 
-def read_cheng(path, frame_kg: float = 1.5, battery_kg: float = 1.5, n_rotors: int = 6, rotor_area_m2: float = 0.0064,
-               air_density_kg_m3: float = 1.204, battery_wh: float = 270.0, capacity_kg: float = 2.0,
-               distance_unit_m: float = 10.0, speed_m_s: float = 10.0, n_drones: int | None = None,
-               objective: tuple[str, ...] = ("makespan",), energy: str = "rh") -> MultiTripProblem:
-    """Read one ``Set_A*_Cust_<n>_<k>.txt`` file.
+LINEAR_ALPHA_W_PER_KG = 217.0
+"""α of the paper's linear approximation, per kg of battery and payload [W/kg]."""
+
+LINEAR_BETA_W = 185.0
+"""β of the paper's linear approximation [W]."""
+
+ENERGY_COST_PER_KWH = 360.0
+"""δ, the paper's battery-related energy cost [$/kWh]."""
+
+DISTANCE_UNIT_M = 10.0
+"""Metres per coordinate unit: with the preset's 10 m/s an arc takes its length in units, in s."""
+
+
+def _model(energy: str, drone, environment):
+    if energy == "linear":
+        return get_model("linear", drone, environment, beta1_w_per_kg=LINEAR_ALPHA_W_PER_KG, beta0_w=LINEAR_BETA_W)
+    return get_model(energy, drone, environment)
+
+
+def read_cheng(path, n_drones: int | None = None, objective: tuple[str, ...] = ("makespan",), energy: str = "rh",
+               preset: str = PRESET, energy_cost_per_kwh: float = ENERGY_COST_PER_KWH,
+               distance_unit_m: float = DISTANCE_UNIT_M) -> MultiTripProblem:
+    """Read one ``Set_A*_Cust_<n>_<k>.txt`` file under Cheng et al.'s model.
 
     Parameters
     ----------
     path : str or Path
-    frame_kg, battery_kg : float
-        W and m [kg].
-    n_rotors : int
-        h.
-    rotor_area_m2 : float
-        ζ, one rotor's disc [m²].
-    air_density_kg_m3 : float
-        ρ [kg/m³].
-    battery_wh : float
-        Battery energy [Wh], all usable.
-    capacity_kg : float
-        Payload capacity of a trip [kg].
-    distance_unit_m : float
-        Metres per coordinate unit.
-    speed_m_s : float
-        Cruise speed [m/s]; with the defaults one coordinate unit takes 1 s.
     n_drones : int, optional
         Fleet size (default the file's ``DroneNum``).
     objective : tuple of str
+        Lexicographic objective (:data:`truckdrone.routing.problem.OBJECTIVES`):
+        the paper's R is ``travel``, E ``energy-cost``, R + E ``travel+energy-cost``.
     energy : str
-        Energy model name (default ``rh``, the paper's).
+        Energy model name: ``rh`` (default, the paper's function), ``linear``
+        (the paper's α, β) or any registered model.
+    preset : str
+        Drone preset: frame, battery mass, payload capacity per trip
+        (``max_payload_kg``), rotors, battery, air.
+    energy_cost_per_kwh : float
+        δ [$/kWh] of the ``energy-cost`` objective.
+    distance_unit_m : float
+        Metres per coordinate unit.
     """
     path = Path(path)
     if not path.is_file():
@@ -108,22 +119,23 @@ def read_cheng(path, frame_kg: float = 1.5, battery_kg: float = 1.5, n_rotors: i
     drones = header["DroneNum"] if n_drones is None else n_drones
     if drones < 1:
         raise FormatError(path, f"DroneNum must be positive, got {drones}", None, "DroneNum")
-    drone = Drone(name="cheng-set-a", body_mass_kg=frame_kg, battery_mass_kg=battery_kg, payload_kg=0.0,
-                  max_payload_kg=capacity_kg, n_rotors=n_rotors, rotor_area_m2=rotor_area_m2, efficiency=1.0,
-                  cruise_speed_m_s=speed_m_s, cruise_altitude_m=0.0)
-    model = get_model(energy, drone, Environment(air_density_kg_m3=air_density_kg_m3, gravity_m_s2=9.81))
+    spec = drone_preset(preset)
+    drone = spec.drone
+    model = _model(energy, drone, spec.environment)
     xy = data[:, 1:3] * distance_unit_m
     d = np.hypot(xy[:, None, 0] - xy[None, :, 0], xy[:, None, 1] - xy[None, :, 1])
     zero = np.zeros_like(d)
-    cls = DroneClass(name="cheng-set-a", model=model, battery=Battery(capacity_j=battery_wh * 3600.0), count=drones,
-                     takeoff_s=zero, cruise_s=d / speed_m_s, landing_s=zero, distance_m=d, capacity_kg=capacity_kg)
+    cls = DroneClass(name=preset, model=model, battery=spec.battery, count=drones,
+                     takeoff_s=zero, cruise_s=d / drone.cruise_speed_m_s, landing_s=zero, distance_m=d,
+                     capacity_kg=drone.max_payload_kg)
     return MultiTripProblem(name=path.stem, parcel_kg=data[:, 3], service_s=np.zeros(n + 1), fleet=(cls,),
                             ready_s=data[:, 4], due_s=np.r_[np.inf, data[1:, 5]], horizon_s=float(data[0, 5]),
-                            objective=objective, coordinates=xy,
-                            info={"source": "Cheng, Adulyasak & Rousseau (2020), Set A", "energy": energy})
+                            objective=objective, coordinates=xy, energy_cost_per_kwh=energy_cost_per_kwh,
+                            info={"source": "Cheng, Adulyasak & Rousseau (2020), Set A", "energy": energy,
+                                  "preset": preset})
 
 
 def read_problem(path, n_drones: int | None = None, energy: str = "rh",
                  objective: tuple[str, ...] = ("makespan",)) -> Problem:
-    """A Cheng et al. Set A file as a drone-only :class:`Problem` (see :func:`read_cheng` for the parameters)."""
+    """A Cheng et al. Set A file as a drone-only :class:`Problem` (see :func:`read_cheng` for the model)."""
     return problem_of(read_cheng(path, n_drones=n_drones, energy=energy, objective=objective))

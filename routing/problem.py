@@ -34,9 +34,16 @@ DroneMode = Literal["carried", "based"]
 
 ServiceMode = Literal["ground", "hover"]
 
-OBJECTIVES = ("makespan", "energy", "flight_time", "drones")
+OBJECTIVES = ("makespan", "energy", "flight_time", "drones", "travel", "energy-cost", "travel+energy-cost")
 """Objective names: when the last vehicle is back [s], total drone energy [J], total drone
-take-off-to-touchdown time [s], number of based drones used."""
+take-off-to-touchdown time [s], number of based drones used, total arc cost R of the based
+drones (the flight time of their legs, service and waiting excluded) [s], their energy cost
+E = δ × energy [$] and R + E (``docs/multitrip.md`` §"Objectives")."""
+
+ENERGY_COST_PER_KWH = 360.0
+"""Default δ of the ``energy-cost`` objective [$/kWh]: Cheng, Adulyasak & Rousseau's (2020)."""
+
+J_PER_KWH = 3.6e6
 
 
 def objective_names(value, error: type[SpecError] = SpecError) -> tuple[str, ...]:
@@ -50,6 +57,13 @@ def objective_names(value, error: type[SpecError] = SpecError) -> tuple[str, ...
     if len(set(obj)) != len(obj):
         raise error("objective", f"repeats an objective: {obj}")
     return obj
+
+
+def energy_price(value, error: type[SpecError] = SpecError) -> float:
+    """δ [$/kWh] checked finite and non-negative; ``error`` names the field."""
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.number)) or not 0 <= value < math.inf:
+        raise error("energy_cost_per_kwh", f"must be a finite non-negative price, got {value!r}")
+    return float(value)
 
 
 def node_labels(value, n: int, error: type[SpecError] = SpecError) -> tuple[int, ...]:
@@ -287,6 +301,8 @@ class Problem:
         truck support ``("makespan",)`` only.
     node_ids : tuple of int, optional
         Customer labels of the source file (default ``0..c+1``).
+    energy_cost_per_kwh : float
+        δ of the ``energy-cost`` objective [$/kWh].
     """
 
     name: str
@@ -305,6 +321,7 @@ class Problem:
     horizon_s: float = math.inf
     objective: tuple[str, ...] = ("makespan",)
     node_ids: tuple[int, ...] | None = None
+    energy_cost_per_kwh: float = ENERGY_COST_PER_KWH
 
     def __post_init__(self):
         size = int(np.size(self.parcel_kg))
@@ -363,6 +380,7 @@ class Problem:
             raise SpecError("objective", f"problems with a truck are planned for makespan only, got {obj}")
         object.__setattr__(self, "objective", obj)
         object.__setattr__(self, "node_ids", node_labels(self.node_ids, size))
+        object.__setattr__(self, "energy_cost_per_kwh", energy_price(self.energy_cost_per_kwh))
 
     # --- fleet ---------------------------------------------------------------------------------------
     @property

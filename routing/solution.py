@@ -66,7 +66,12 @@ class Trip:
 
 @dataclass(frozen=True)
 class TripReport:
-    """What the evaluator found for one trip."""
+    """What the evaluator found for one trip.
+
+    ``flight_s`` is take-off to touchdown without ground waiting; ``travel_s``
+    the flight time of the legs alone (Cheng et al.'s arc cost, service
+    excluded); ``energy_cost`` the energy priced at the problem's δ [$].
+    """
 
     drone: int
     customers: tuple[int, ...]
@@ -76,6 +81,8 @@ class TripReport:
     payload_kg: float
     flight_s: float
     energy_ok: bool
+    travel_s: float
+    energy_cost: float
 
 
 @dataclass(frozen=True)
@@ -254,10 +261,13 @@ class Evaluation:
 
     @property
     def objectives(self) -> dict[str, float]:
-        """Every objective of the plan: ``makespan`` [s], ``energy`` [J], ``flight_time`` [s], ``drones``."""
+        """Every objective of the plan: ``makespan`` [s], ``energy`` [J], ``flight_time`` [s], ``drones``,
+        and over the based drones' trips ``travel`` [s], ``energy-cost`` [$], ``travel+energy-cost``."""
         drones = {t.drone for t in self.trips} | ({t.sortie.drone for t in self.schedule.sorties} if self.schedule else set())
+        travel = float(sum(t.travel_s for t in self.trips))
+        cost = float(sum(t.energy_cost for t in self.trips))
         return {"makespan": self.makespan_s, "energy": self.energy_j, "flight_time": self.flight_time_s,
-                "drones": float(len(drones))}
+                "drones": float(len(drones)), "travel": travel, "energy-cost": cost, "travel+energy-cost": travel + cost}
 
     def flights_frame(self) -> pd.DataFrame:
         """One row per sortie and trip: drone, kind, customers, start, end [s], energy [J], slack [s].

@@ -125,7 +125,7 @@ def based_part(problem: Problem, customers: Sequence[int] | None = None) -> Part
     mt = MultiTripProblem(name=problem.name, parcel_kg=problem.parcel_kg[idx], service_s=service, fleet=tuple(fleet),
                           ready_s=None if problem.ready_s is None else problem.ready_s[idx],
                           due_s=None if problem.due_s is None else problem.due_s[idx], horizon_s=problem.horizon_s,
-                          objective=problem.objective,
+                          objective=problem.objective, energy_cost_per_kwh=problem.energy_cost_per_kwh,
                           coordinates=None if problem.coordinates is None else np.asarray(problem.coordinates)[idx],
                           node_ids=tuple(problem.node_ids[i] for i in idx))
     return Part(mt, idx, tuple(ids))
@@ -180,7 +180,8 @@ def problem_of(mt: MultiTripProblem) -> Problem:
                    drone_service_s=with_end_depot(mt.service_s),
                    ready_s=with_end_depot(mt.ready_s) if windows else None,
                    due_s=with_end_depot(mt.due_s) if windows else None, horizon_s=mt.horizon_s,
-                   objective=mt.objective, node_ids=(*mt.node_ids, mt.node_ids[0]))
+                   objective=mt.objective, node_ids=(*mt.node_ids, mt.node_ids[0]),
+                   energy_cost_per_kwh=mt.energy_cost_per_kwh)
 
 
 def with_end_depot_rows(points: np.ndarray) -> np.ndarray:

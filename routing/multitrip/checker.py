@@ -54,8 +54,12 @@ class TripChecker:
                                                                float(data.release_end_s[row]), float(data.latest_start_s[row])))
         return [self.cache[(k, seq)] for k, seq in items]
 
-    def best_order(self, k: int, customers: tuple[int, ...], energy_first: bool) -> Checked | None:
-        """Best feasible order of ``customers`` for class ``k`` (all orders up to :data:`MAX_PERMUTED`)."""
+    def best_order(self, k: int, customers: tuple[int, ...], energy_first: bool, price_s_per_j: float = 0.0) -> Checked | None:
+        """Best feasible order of ``customers`` for class ``k`` (all orders up to :data:`MAX_PERMUTED`).
+
+        By energy when ``energy_first``, else by duration plus ``price_s_per_j`` × energy
+        (the objective ``travel+energy-cost`` in seconds per joule).
+        """
         if len(customers) <= MAX_PERMUTED and len(customers) > 1:
             orders = [tuple(p) for p in itertools.permutations(customers)]
         else:
@@ -67,5 +71,6 @@ class TripChecker:
         def rank(r):
             e = 0.0 if np.isnan(r.trip.energy_j) else r.trip.energy_j
             return (e, r.trip.duration_s, -r.trip.latest_start_s) if energy_first else \
-                (r.trip.duration_s, max(r.trip.release_end_s - r.trip.duration_s, 0), -r.trip.latest_start_s, e)
+                (r.trip.duration_s + price_s_per_j * e, max(r.trip.release_end_s - r.trip.duration_s, 0),
+                 -r.trip.latest_start_s, e)
         return min(results, key=rank)

@@ -18,6 +18,7 @@ import numpy as np
 from truckdrone.energy.profile import FlightProfile, Segment, SegmentKind as K
 from truckdrone.routing.multitrip.problem import MultiTripProblem
 from truckdrone.routing.multitrip.solution import MultiTripEvaluation, MultiTripSolution, Trip, TripReport
+from truckdrone.routing.problem import J_PER_KWH
 
 TOL_S = 1e-6
 """Time tolerance [s]."""
@@ -107,9 +108,12 @@ def evaluate(problem: MultiTripProblem, solution: MultiTripSolution, elsewhere: 
             v.append(f"drone {trip.drone}: trip {list(trip.customers)} is beyond the battery "
                      f"({energy:.1f} J vs usable {cls.battery.usable_j:.1f} J)")
         end = _walk(problem, k, trip, v)
+        stops = [0, *trip.customers, 0]
+        travel = float(sum(cls.time_s[a, b] for a, b in zip(stops, stops[1:])))
         if end > problem.horizon_s + TOL_S:
             v.append(f"drone {trip.drone}: trip {list(trip.customers)} ends at {end:.3f} s, after the horizon {problem.horizon_s} s")
-        reports.append(TripReport(int(trip.drone), tuple(trip.customers), float(trip.start_s), end, energy, payload, flight, ok))
+        reports.append(TripReport(int(trip.drone), tuple(trip.customers), float(trip.start_s), end, energy, payload, flight, ok,
+                                  travel, problem.energy_cost_per_kwh * energy / J_PER_KWH))
         by_drone.setdefault(int(trip.drone), []).append((trip, end))
     for drone, trips in by_drone.items():
         trips.sort(key=lambda te: te[0].start_s)
@@ -144,4 +148,6 @@ def evaluate(problem: MultiTripProblem, solution: MultiTripSolution, elsewhere: 
                                energy_j=float(sum(energies)) if energies else 0.0,
                                flight_time_s=float(sum(r.flight_s for r in reports)),
                                drones_used=len(by_drone), trips=tuple(reports),
-                               unserved=tuple(sorted(unserved)))
+                               unserved=tuple(sorted(unserved)),
+                               travel_s=float(sum(r.travel_s for r in reports)),
+                               energy_cost=float(sum(r.energy_cost for r in reports)))

@@ -23,7 +23,7 @@ from truckdrone.energy.errors import SpecError
 from truckdrone.energy.models.base import EnergyModel
 from truckdrone.energy.specs import Drone
 from truckdrone.routing.legs import EARTH_RADIUS_M, distance_m, haversine_m
-from truckdrone.routing.problem import ServiceMode, node_labels, objective_names
+from truckdrone.routing.problem import ENERGY_COST_PER_KWH, ServiceMode, energy_price, node_labels, objective_names
 
 
 CACHED_MODELS = ("r2", "r3")
@@ -163,6 +163,8 @@ class MultiTripProblem:
         Node coordinates for reports and plots.
     node_ids : tuple of int, optional
         Customer labels of the source file (default ``0..n``).
+    energy_cost_per_kwh : float
+        δ, the price of battery energy in the ``energy-cost`` objective [$/kWh].
     """
 
     name: str
@@ -176,6 +178,7 @@ class MultiTripProblem:
     coordinates: np.ndarray | None = None
     node_ids: tuple[int, ...] | None = None
     info: dict = field(default_factory=dict)
+    energy_cost_per_kwh: float = ENERGY_COST_PER_KWH
 
     def __post_init__(self):
         if not isinstance(self.name, str):
@@ -217,6 +220,7 @@ class MultiTripProblem:
                 raise ProblemError("coordinates", f"must have shape ({n}, 2), got {coords.shape}")
             object.__setattr__(self, "coordinates", coords)
         object.__setattr__(self, "node_ids", node_labels(self.node_ids, n, ProblemError))
+        object.__setattr__(self, "energy_cost_per_kwh", energy_price(self.energy_cost_per_kwh, ProblemError))
 
     @property
     def n_customers(self) -> int:

@@ -18,6 +18,7 @@ import numpy as np
 
 from truckdrone.routing.multitrip.problem import MultiTripProblem
 from truckdrone.routing.multitrip.solution import Trip
+from truckdrone.routing.problem import J_PER_KWH
 
 
 @dataclass(frozen=True)
@@ -43,17 +44,25 @@ class Plan:
 
 
 def objective_key(problem: MultiTripProblem, penalty: float, makespan: float, energy: float, flight: float,
-                  drones: int) -> tuple[float, ...]:
+                  drones: int, travel: float) -> tuple[float, ...]:
     """(lateness penalty, objectives in the problem's order, tie-breakers); smaller is better.
 
-    The objectives not chosen follow as tie-breakers (flight time, energy,
+    ``travel`` is the leg flight time [s] (flight time without service).  The
+    objectives not chosen follow as tie-breakers (flight time, energy,
     makespan), so that the search moves on plateaus of the chosen objective
     towards plans that are shorter and cheaper.
     """
-    values = {"makespan": makespan, "energy": 0.0 if np.isnan(energy) else energy, "flight_time": flight,
-              "drones": float(drones)}
+    energy = 0.0 if np.isnan(energy) else energy
+    cost = problem.energy_cost_per_kwh * energy / J_PER_KWH
+    values = {"makespan": makespan, "energy": energy, "flight_time": flight, "drones": float(drones),
+              "travel": travel, "energy-cost": cost, "travel+energy-cost": travel + cost}
     ties = tuple(values[name] for name in ("flight_time", "energy", "makespan") if name not in problem.objective)
     return (round(penalty, 6),) + tuple(values[name] for name in problem.objective) + ties
+
+
+def travel_s(problem: MultiTripProblem, trips) -> float:
+    """Leg flight time of ``trips`` [s]: their durations without the service at their customers."""
+    return float(sum(t.duration_s - problem.service_s[list(t.customers)].sum() for t in trips))
 
 
 def _place(problem: MultiTripProblem, trips: list[PlannedTrip], order, pack: bool):
@@ -92,7 +101,7 @@ def schedule(problem: MultiTripProblem, trips: list[PlannedTrip]) -> Plan:
     for order in orders:
         for pack in (False, True):
             placed, penalty, makespan, used = _place(problem, trips, order, pack)
-            key = objective_key(problem, penalty, makespan, energy, flight, used)
+            key = objective_key(problem, penalty, makespan, energy, flight, used, travel_s(problem, trips))
             if best is None or key < best.key:
                 best = Plan(placed, key, penalty, makespan)
     return best

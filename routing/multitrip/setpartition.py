@@ -31,12 +31,16 @@ from ortools.sat.python import cp_model
 from truckdrone.routing.multitrip.pool import TripPool
 from truckdrone.routing.multitrip.problem import MultiTripProblem
 from truckdrone.routing.multitrip.solution import Trip
+from truckdrone.routing.problem import J_PER_KWH
 
 TIME_SCALE = 1000.0
 """Model time units per second (1 ms)."""
 
 ENERGY_SCALE = 10.0
 """Model energy units per joule (0.1 J)."""
+
+COST_SCALE = 1000.0
+"""Model units per second of travel and per $ of energy cost (objectives ``travel``, ``travel+energy-cost``)."""
 
 
 @dataclass(frozen=True)
@@ -53,7 +57,7 @@ class PoolSolution:
         The pool admits no solution.
     bound : float or None
         Proven lower bound of the first objective over the pool, in its own
-        unit (s, J or drones), corrected for the rounding of the model.
+        unit (s, J, drones or $), corrected for the rounding of the model.
     stages : tuple of str
         CP-SAT status name of each stage.
     """
@@ -159,8 +163,11 @@ def solve_pool(problem: MultiTripProblem, pool: TripPool, time_limit_s: float, s
         else:
             model.add(u == 0)
     energy = [int(math.ceil(e * ENERGY_SCALE)) if np.isfinite(e) else 0 for e in pool.energy_j]
+    travel, cost = _costs(problem, pool)
     exprs = {"makespan": cmax, "energy": sum(energy[t] * x[t] for t in range(n)),
-             "flight_time": sum(dur[t] * x[t] for t in range(n)), "drones": sum(used)}
+             "flight_time": sum(dur[t] * x[t] for t in range(n)), "drones": sum(used),
+             "travel": sum(travel[t] * x[t] for t in range(n)), "energy-cost": sum(energy[t] * x[t] for t in range(n)),
+             "travel+energy-cost": sum(cost[t] * x[t] for t in range(n))}
     solver = cp_model.CpSolver()
     solver.parameters.num_workers = _workers()
     solver.parameters.random_seed = int(seed)
@@ -255,6 +262,20 @@ def _drone_load(model, problem, k, members, x, dur, turn, cmax, ub, y_vars: dict
     return sum(flags)
 
 
+def _costs(problem: MultiTripProblem, pool: TripPool) -> tuple[list[int], list[int]]:
+    """Per trip, in units of 1/:data:`COST_SCALE`: travel R (leg flight time [s]) and R + E (E = δ × energy [$]).
+
+    Rounded to the nearest unit; :func:`_unscale` subtracts the rounding from bounds.
+    """
+    price = problem.energy_cost_per_kwh / J_PER_KWH
+    travel, cost = [], []
+    for customers, duration, energy in zip(pool.customers, pool.duration_s, pool.energy_j):
+        legs = duration - float(problem.service_s[list(customers)].sum())
+        travel.append(int(round(legs * COST_SCALE)))
+        cost.append(int(round((legs + (price * energy if np.isfinite(energy) else 0.0)) * COST_SCALE)))
+    return travel, cost
+
+
 def _unscale(name: str, value: float, problem: MultiTripProblem, n_trips: int) -> float:
     """A bound of the scaled model as a bound of the real problem (rounding subtracted)."""
     slack = 2 * (problem.n_customers + 1)          # at most 2 rounded terms per trip of a chain, 1 unit each
@@ -262,6 +283,10 @@ def _unscale(name: str, value: float, problem: MultiTripProblem, n_trips: int) -
         return max(0.0, (value - slack) / TIME_SCALE)
     if name == "energy":
         return max(0.0, (value - problem.n_customers) / ENERGY_SCALE)
+    if name == "energy-cost":           # energy rounded up by < 1 unit per trip, at most n trips
+        return max(0.0, (value - problem.n_customers) / ENERGY_SCALE * problem.energy_cost_per_kwh / J_PER_KWH)
+    if name in ("travel", "travel+energy-cost"):     # < 0.5 unit of rounding per trip
+        return max(0.0, (value - 0.5 * problem.n_customers) / COST_SCALE)
     return float(value)
 
 

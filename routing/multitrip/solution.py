@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from truckdrone.routing.problem import OBJECTIVES
 from truckdrone.routing.solution import Trip, TripReport
 
 __all__ = ["MultiTripEvaluation", "MultiTripSolution", "Trip", "TripReport"]
@@ -47,6 +48,10 @@ class MultiTripEvaluation:
     drones_used : int
     trips : tuple of TripReport
     unserved : tuple of int
+    travel_s : float
+        Total leg flight time, Cheng et al.'s travel cost R [s].
+    energy_cost : float
+        Energy priced at the problem's δ, Cheng et al.'s E [$].
     """
 
     feasible: bool
@@ -57,8 +62,16 @@ class MultiTripEvaluation:
     drones_used: int
     trips: tuple[TripReport, ...] = field(default_factory=tuple)
     unserved: tuple[int, ...] = ()
+    travel_s: float = 0.0
+    energy_cost: float = 0.0
 
     def objective(self, name: str) -> float:
-        """Value of objective ``name`` (see :data:`routing.multitrip.problem.OBJECTIVES`)."""
+        """Value of objective ``name`` (see :data:`truckdrone.routing.problem.OBJECTIVES`)."""
         return {"makespan": self.makespan_s, "energy": self.energy_j, "flight_time": self.flight_time_s,
-                "drones": float(self.drones_used)}[name]
+                "drones": float(self.drones_used), "travel": self.travel_s, "energy-cost": self.energy_cost,
+                "travel+energy-cost": self.travel_s + self.energy_cost}[name]
+
+    @property
+    def objectives(self) -> dict[str, float]:
+        """Every objective's value, by name."""
+        return {name: self.objective(name) for name in OBJECTIVES}

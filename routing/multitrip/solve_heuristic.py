@@ -26,8 +26,9 @@ from truckdrone.routing.multitrip.checker import TripChecker
 from truckdrone.routing.multitrip.pool import TripPool, enumerate_trips
 from truckdrone.routing.multitrip.problem import MultiTripProblem
 from truckdrone.routing.multitrip.relaxed import relaxed_routes
-from truckdrone.routing.multitrip.schedule import Plan, PlannedTrip, objective_key, schedule
+from truckdrone.routing.multitrip.schedule import Plan, PlannedTrip, objective_key, schedule, travel_s
 from truckdrone.routing.multitrip.setpartition import solve_pool
+from truckdrone.routing.problem import J_PER_KWH
 
 CANDIDATES_SCHEDULED = 6
 """Candidate moves per customer whose full plan is rebuilt."""
@@ -45,7 +46,9 @@ class Search:
         self.checker = TripChecker(problem)
         self.servable = servable
         self.servable_set = set(servable)
-        self.energy_first = problem.objective[0] == "energy"
+        self.energy_first = problem.objective[0] in ("energy", "energy-cost")
+        # the combined objective R + E in seconds per joule of energy (0 for the others)
+        self.price_s_per_j = problem.energy_cost_per_kwh / J_PER_KWH if problem.objective[0] == "travel+energy-cost" else 0.0
         self.pool = TripPool()
         t = problem.fleet[0].time_s
         self.near = {c: [int(o) for o in np.argsort(t[c] + t[:, c]) if o != c and o in self.servable_set][:NEIGHBOURS]
@@ -71,7 +74,7 @@ class Search:
         self.remember(self.trips)
 
     def polish(self, trip: PlannedTrip) -> PlannedTrip:
-        best = self.checker.best_order(trip.class_index, trip.customers, self.energy_first)
+        best = self.checker.best_order(trip.class_index, trip.customers, self.energy_first, self.price_s_per_j)
         return best.trip if best is not None else trip
 
     # --- construction -----------------------------------------------------------------------------
@@ -119,7 +122,11 @@ class Search:
     def _delta(self, old, new) -> float:
         if self.energy_first:
             return sum(np.nan_to_num(t.energy_j) for t in new) - sum(np.nan_to_num(t.energy_j) for t in old)
-        return sum(t.duration_s for t in new) - sum(t.duration_s for t in old)
+        return sum(self._cost(t) for t in new) - sum(self._cost(t) for t in old)
+
+    def _cost(self, trip: PlannedTrip) -> float:
+        """Duration of a trip, plus its priced energy for the objective R + E [s]."""
+        return trip.duration_s + self.price_s_per_j * float(np.nan_to_num(trip.energy_j))
 
     # --- moves ------------------------------------------------------------------------------------
     def _try(self, candidates) -> bool:
@@ -271,5 +278,5 @@ def _plan_of(problem: MultiTripProblem, trips, planned: list[PlannedTrip]) -> Pl
     penalty = sum(max(0.0, t.start_s - p.latest_start_s) for t, p in zip(trips, planned))
     makespan = max(ends, default=0.0)
     key = objective_key(problem, penalty, makespan, float(np.nansum([p.energy_j for p in planned])),
-                        float(sum(p.duration_s for p in planned)), len({t.drone for t in trips}))
+                        float(sum(p.duration_s for p in planned)), len({t.drone for t in trips}), travel_s(problem, planned))
     return Plan(tuple(trips), key, penalty, makespan)
