@@ -1,4 +1,4 @@
-"""Truck-tour moves that keep the sorties: 2-opt, or-opt, and a new OR-Tools tour through the same stops.
+"""Truck-tour moves that keep the sorties: 2-opt, or-opt, a new OR-Tools tour (through the same stops or one changed).
 
 A sortie (v, i, j, k) is tied to its launch and recovery stops, not to route
 positions.  After the truck's stops are re-ordered, a sortie is kept when i
@@ -11,6 +11,8 @@ place (:class:`routing.fstsp.insertion.Inserter`).
 
 Candidate moves are ranked by the change of the truck's travel time
 (vectorised over all moves), and only moves that shorten the tour are timed.
+:func:`switch_and_retour` switches customers between truck and drone, each
+time with a new tour through the truck stops.
 """
 
 from __future__ import annotations
@@ -145,3 +147,40 @@ def retour(data: Data, inserter: Inserter, plan: Plan, time_limit_s: float = 2.0
     """A new OR-Tools tour through the plan's truck stops, its sorties kept where they fit."""
     route = truck_tour(data.tau, plan.route[1:-1], 0, data.c1, time_limit_s, solution_limit)
     return rebuild(data, inserter, plan, route)
+
+
+def switch_and_retour(data: Data, inserter: Inserter, plan: Plan, timing: Timing, customers,
+                      time_limit_s: float = 1.0, solution_limit: int = 20) -> tuple[Plan, Timing]:
+    """Each of ``customers`` in turn switched between truck and drone, with a new tour through the truck stops.
+
+    A drone customer becomes a truck stop, or a truck stop that some drone
+    can serve leaves the truck (the sorties launched or recovered there are
+    taken out too); an OR-Tools tour through the new set of truck stops is
+    tried in both directions (the same length when travel times are
+    symmetric, not the same waits), the sorties are kept where they fit
+    (:func:`rebuild`) and the customers off the truck are inserted again.
+    Switching one customer changes the best tour, and the best tour decides
+    where the sorties fit, so neither a re-insertion nor a tour move alone
+    finds such a plan.  A switch that shortens the makespan is kept and the
+    next customer is switched in the new plan.  Each switch costs one
+    OR-Tools search (``time_limit_s``, ``solution_limit``).
+
+    Returns the best plan found and its timing (``plan`` and ``timing`` when
+    no switch helps).
+    """
+    for j in customers:
+        on_drone = any(s[2] == j for s in plan.sorties)
+        if not on_drone and not data.drone_ok[j]:
+            continue
+        partial, removed, _ = remove_feasible(data, plan, [j])
+        stops = partial.route[1:-1] + ([j] if on_drone else [])
+        route = truck_tour(data.tau, stops, 0, data.c1, time_limit_s, solution_limit)
+        for r in (route, [route[0], *route[-2:0:-1], route[-1]]):
+            new, t = rebuild(data, inserter, partial, r)
+            for x in removed:
+                if x not in r:
+                    new, t = inserter.insert(new, t, x)
+            if t.feasible and t.makespan < timing.makespan - EPS:
+                plan, timing = new, t
+                break
+    return plan, timing

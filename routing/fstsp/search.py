@@ -24,7 +24,8 @@ from truckdrone.routing.fstsp.construct import reroute
 from truckdrone.routing.fstsp.data import Data
 from truckdrone.routing.fstsp.insertion import Inserter
 from truckdrone.routing.fstsp.plan import Plan
-from truckdrone.routing.fstsp.route_moves import improve_route
+from truckdrone.routing.fstsp.route_moves import improve_route, switch_and_retour
+from truckdrone.routing.fstsp.sortie_moves import shift_meetings
 from truckdrone.routing.fstsp.timing import Timing
 from truckdrone.routing.stop import StoppingCriterion
 
@@ -60,14 +61,22 @@ class SearchParameters:
         (whatever the makespan) to the best plan with a new OR-Tools tour
         through its truck customers and its drone customers re-inserted
         (:func:`routing.fstsp.construct.reroute`); after as many more, to the
-        best plan with half of its customers re-inserted; and so on, alternating.
+        best plan after ``switches`` random customers were each switched
+        between truck and drone with a new tour
+        (:func:`routing.fstsp.route_moves.switch_and_retour`); after as many
+        more, to the best plan with half of its customers re-inserted; and so
+        on, in turn.
+    switches : int
+        Customers tried per switching jump (one OR-Tools search each).
     n_exact, n_sure : int
         Options timed exactly per insertion: at most ``n_exact``, and beyond
         ``n_sure`` only while their estimate can still beat the best timed one
         (:class:`routing.fstsp.insertion.Inserter`).
     polish_best : bool
         Improve each new best plan's truck tour by 2-opt and or-opt moves that
-        keep its sorties (:func:`routing.fstsp.route_moves.improve_route`).
+        keep its sorties (:func:`routing.fstsp.route_moves.improve_route`), then
+        its drones' meeting stops between consecutive sorties
+        (:func:`routing.fstsp.sortie_moves.shift_meetings`).
     relaxation_time_s : float
         If positive, the second half of the run starts from the truck stops of
         the truck-work relaxation (:func:`routing.fstsp.construct.relaxed_plan`,
@@ -83,6 +92,7 @@ class SearchParameters:
     reaction: float = 0.15
     noise: float = 0.1
     restart_after: int = 200
+    switches: int = 8
     n_exact: int = 6
     n_sure: int = 2
     polish_best: bool = True
@@ -136,9 +146,14 @@ def alns(data: Data, plan: Plan, timing: Timing, stop: StoppingCriterion, rng: r
                 name = n
                 break
         q = rng.randint(1, q_max)
-        if kick and (since_best // params.restart_after) % 2 == 1:
+        stage = (since_best // params.restart_after) % 3
+        if kick and stage == 1:
             # a new OR-Tools tour through the best plan's truck customers, its drone customers re-inserted
             partial, t = reroute(data, inserter, state.best, 5.0, 100, rng)
+        elif kick and stage == 2:
+            # customers of the best plan switched between truck and drone, each with a new tour
+            chosen = rng.sample(range(1, data.c1), min(params.switches, n_cust))
+            partial, t = switch_and_retour(data, inserter, state.best, state.best_timing, chosen)
         else:
             if kick:
                 current, cur_t, q = state.best, state.best_timing, max(q_max, n_cust // 2)
@@ -154,6 +169,7 @@ def alns(data: Data, plan: Plan, timing: Timing, stop: StoppingCriterion, rng: r
         if t.makespan < state.best_timing.makespan - 1e-6:
             if params.polish_best:
                 partial, t = improve_route(data, inserter, partial, t)
+                partial, t = shift_meetings(data, partial, t)
             _new_best(state, partial, t, started, progress)
             current, cur_t = partial, t
             score = 3.0
