@@ -17,7 +17,11 @@ Columns of ``tspd_exact.csv``: instance, nodes, status, objective and bound
 round trip (the drone returning to the stop it left) or has the truck reach
 a node twice, plans the exact solver's sortie model does not generate.
 
-    python -m truckdrone.benchmarks.tspd_exact --data DIR/agatz_tspd --time-limit 60 --out benchmarks/out/tspd
+The data folder (``--data DIR`` or ``TRUCKDRONE_DATA``, :mod:`benchmarks.data`)
+holds ``agatz_tspd/``.  Writes ``tspd_exact.csv`` (resumable: instances
+already in it are not run again) and ``tspd_exact.md`` into ``--out``.
+
+    python -m truckdrone.benchmarks.tspd_exact --data DIR --time-limit 60 --out benchmarks/out/tspd
 """
 
 from __future__ import annotations
@@ -28,6 +32,8 @@ import re
 import sys
 from pathlib import Path
 
+from truckdrone.benchmarks.data import add_data_argument, require
+from truckdrone.energy.errors import InputError
 from truckdrone.instances import agatz
 from truckdrone.instances.atomic import open_output, write_text_atomic
 from truckdrone.routing.evaluate import evaluate
@@ -100,11 +106,16 @@ def summary(rows: list[dict]) -> str:
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="python -m truckdrone.benchmarks.tspd_exact", description=__doc__.split("\n")[0])
-    parser.add_argument("--data", type=Path, required=True, help="the agatz_tspd folder")
+    add_data_argument(parser)
     parser.add_argument("--time-limit", type=float, default=60.0, help="per instance [s]")
     parser.add_argument("--out", type=Path, default=Path("benchmarks/out/tspd"))
     parser.add_argument("--max-nodes", type=int, default=17)
     args = parser.parse_args(argv)
+    try:
+        root = require("agatz_tspd", args.data)
+    except InputError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
     args.out.mkdir(parents=True, exist_ok=True)
     csv_path = args.out / "tspd_exact.csv"
     done = {}
@@ -113,7 +124,7 @@ def main(argv=None) -> int:
             for row in csv.DictReader(fh):
                 done[row["instance"]] = row
     rows = []
-    for path in cases(args.data):
+    for path in cases(root):
         if int(_NAME.match(path.stem).group("n")) > args.max_nodes:
             continue
         if path.stem in done:

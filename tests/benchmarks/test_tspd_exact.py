@@ -33,3 +33,8 @@ def test_summary_counts_matches_and_misses():
     table = tspd_exact.summary(rows).splitlines()
     assert table[2] == "| 5 | 2 | 2 | 1 | 1 | 0 | 1 | 0.30 | 0.30 |"
     assert table[3] == "| 6 | 1 | 0 | 0 | 0 | 0 | 0 | 2.00 | 2.00 |"
+
+
+def test_a_data_folder_without_the_set_is_an_error(tmp_path, capsys):
+    assert tspd_exact.main(["--data", str(tmp_path), "--out", str(tmp_path / "out")]) == 2
+    assert "no agatz_tspd/" in capsys.readouterr().err
