@@ -23,9 +23,8 @@ solvers), :mod:`truckdrone.instances` (readers, writers, generators),
 from importlib.metadata import PackageNotFoundError, version as _version
 
 from truckdrone.energy import get_model, model_names, preset, preset_names
-from truckdrone.energy.errors import InputError, SpecError
+from truckdrone.energy.errors import FormatError, InputError, SolutionError, SpecError, TruckdroneError
 from truckdrone.instances import read_problem, read_solution, write_solution
-from truckdrone.instances.errors import FormatError
 from truckdrone.routing.evaluate import evaluate
 from truckdrone.routing.model import Model
 from truckdrone.routing.problem import DroneType, Problem, Rules, Uav
@@ -41,6 +40,6 @@ except PackageNotFoundError:  # a source tree that was never installed
 
 __all__ = [
     "DroneType", "Evaluation", "FormatError", "InputError", "MaxIterations", "MaxRuntime", "Model", "NoImprovement",
-    "Problem", "Result", "Rules", "Solution", "Sortie", "SpecError", "Trip", "Uav", "__version__", "evaluate",
-    "get_model", "model_names", "preset", "preset_names", "read_problem", "read_solution", "solve", "write_solution",
+    "Problem", "Result", "Rules", "Solution", "SolutionError", "Sortie", "SpecError", "Trip", "TruckdroneError", "Uav",
+    "__version__", "evaluate", "get_model", "model_names", "preset", "preset_names", "read_problem", "read_solution", "solve", "write_solution",
 ]

@@ -40,7 +40,7 @@ def _problem_for(args, solution_path: Path):
     """The problem for one solution file; an mFSTSP tbl_solutions file names its vehicles and drones."""
     vehicles, drones = args.vehicles, args.drones
     if not Path(args.problem).exists():
-        from truckdrone.instances.errors import FormatError
+        from truckdrone.energy.errors import FormatError
 
         raise FormatError(args.problem, "no such problem file or folder")
     implied = solution_problem_options(solution_path)

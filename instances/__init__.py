@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from truckdrone.energy.errors import InputError
-from truckdrone.instances.errors import FormatError
+from truckdrone.energy.errors import FormatError
 from truckdrone.routing.problem import Problem
 from truckdrone.routing.solution import Solution
 

@@ -41,7 +41,8 @@ import numpy as np
 from truckdrone.energy import Drone, Environment
 from truckdrone.energy.errors import InputError
 from truckdrone.instances.atomic import write_text_atomic
-from truckdrone.instances.errors import FormatError, SolutionError, parse_number
+from truckdrone.energy.errors import FormatError, SolutionError
+from truckdrone.instances.fields import parse_number
 from truckdrone.instances.model_spec import make_model
 from truckdrone.routing.problem import DroneType, Problem, Rules, Uav
 from truckdrone.routing.solution import Solution, Sortie

@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Iterator
 
-from truckdrone.instances.errors import FormatError
+from truckdrone.energy.errors import FormatError
 
 
 def rows(path: Path, comment: str = "%") -> Iterator[tuple[int, list[str]]]:

@@ -19,7 +19,7 @@ import numpy as np
 from truckdrone.energy import Battery, Drone, Environment, preset
 from truckdrone.energy.errors import InputError, SpecError, UnknownNameError
 from truckdrone.energy.registry import model_class
-from truckdrone.instances.errors import FormatError
+from truckdrone.energy.errors import FormatError
 from truckdrone.instances.json_write import PROBLEM_FORMAT, TRAVEL_KEYS, VERSION, asdict, problem_to_dict, write_problem
 from truckdrone.instances.jsoncheck import Checker, load_json
 from truckdrone.routing.legs import with_end_depot

@@ -14,7 +14,7 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
-from truckdrone.instances.errors import SolutionError
+from truckdrone.energy.errors import SolutionError
 from truckdrone.instances.jsoncheck import Checker, load_json, to_json_value, write_json
 from truckdrone.routing.problem import Problem
 from truckdrone.routing.solution import Evaluation, Solution, Sortie, Trip

@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from truckdrone.instances.atomic import write_text_atomic
-from truckdrone.instances.errors import FormatError
+from truckdrone.energy.errors import FormatError
 
 
 def load_json(path) -> object:

@@ -17,7 +17,8 @@ from truckdrone.energy import Battery, Drone, Environment, get_model
 from truckdrone.energy.errors import InputError
 from truckdrone.energy.specs import LB_TO_KG
 from truckdrone.instances.csvrows import rows
-from truckdrone.instances.errors import FormatError, parse_number, require_file
+from truckdrone.energy.errors import FormatError
+from truckdrone.instances.fields import parse_number, require_file
 from truckdrone.routing.legs import haversine_m, with_end_depot
 from truckdrone.routing.problem import DroneType, Problem, Rules, Uav
 

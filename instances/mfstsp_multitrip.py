@@ -21,7 +21,7 @@ from truckdrone.routing.problem import Problem
 from truckdrone.routing.views import problem_of
 from truckdrone.energy import Battery
 from truckdrone.energy.specs import LB_TO_KG
-from truckdrone.instances.errors import FormatError
+from truckdrone.energy.errors import FormatError
 from truckdrone.instances.mfstsp import (energy_model_for, find_vehicle_file, read_locations, read_vehicles, uav_drone,
                               uav_legs)
 from truckdrone.routing.multitrip.problem import DroneClass, MultiTripProblem

@@ -33,7 +33,7 @@ from truckdrone.routing.views import problem_of
 from truckdrone.energy import Battery, get_model, preset
 from truckdrone.energy.errors import InputError
 from truckdrone.instances.atomic import write_text_atomic
-from truckdrone.instances.errors import FormatError
+from truckdrone.energy.errors import FormatError
 from truckdrone.routing.multitrip.problem import DroneClass, MultiTripProblem, legs_from_points
 
 FORMAT = "truckdrone-multitrip"

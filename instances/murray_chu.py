@@ -29,7 +29,8 @@ import numpy as np
 from truckdrone.energy import Drone, Environment
 from truckdrone.energy.errors import InputError
 from truckdrone.instances.csvrows import rows
-from truckdrone.instances.errors import FormatError, parse_number, require_file
+from truckdrone.energy.errors import FormatError
+from truckdrone.instances.fields import parse_number, require_file
 from truckdrone.instances.model_spec import make_model
 from truckdrone.routing.problem import DroneType, Problem, Rules, Uav
 

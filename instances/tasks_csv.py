@@ -16,7 +16,8 @@ from pathlib import Path
 
 from truckdrone.energy.tasks import DeliveryTask
 from truckdrone.instances.csvrows import rows
-from truckdrone.instances.errors import FormatError, parse_number
+from truckdrone.energy.errors import FormatError
+from truckdrone.instances.fields import parse_number
 
 COLUMNS = ("task", "payload_g", "distance_m")
 

@@ -31,26 +31,22 @@ CACHED_MODELS = ("r2", "r3")
 three-customer trips; cheaper closed-form models are faster uncached)."""
 
 
-class ProblemError(SpecError):
-    """A multi-trip problem holds an invalid value; ``field`` names it, e.g. ``"fleet[1].capacity_kg"``."""
-
-
 def _number(name: str, value, allow_inf: bool = False, positive: bool = False) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)) or math.isnan(value):
-        raise ProblemError(name, f"must be a number, got {value!r}")
+        raise SpecError(name, f"must be a number, got {value!r}")
     if math.isinf(value) and not allow_inf:
-        raise ProblemError(name, f"must be finite, got {value!r}")
+        raise SpecError(name, f"must be finite, got {value!r}")
     if value < 0 or (positive and value == 0):
-        raise ProblemError(name, f"must be {'positive' if positive else 'non-negative'}, got {value!r}")
+        raise SpecError(name, f"must be {'positive' if positive else 'non-negative'}, got {value!r}")
     return float(value)
 
 
 def _matrix(name: str, value, n: int) -> np.ndarray:
     arr = np.asarray(value, dtype=float)
     if arr.shape != (n, n):
-        raise ProblemError(name, f"must be a {n}x{n} matrix, got shape {arr.shape}")
+        raise SpecError(name, f"must be a {n}x{n} matrix, got shape {arr.shape}")
     if not np.all(np.isfinite(arr)) or np.any(arr < 0):
-        raise ProblemError(name, "must hold finite non-negative values")
+        raise SpecError(name, "must hold finite non-negative values")
     return arr
 
 
@@ -100,21 +96,21 @@ class DroneClass:
     service_mode: ServiceMode = "ground"
 
     def validate(self, n_nodes: int, prefix: str) -> None:
-        """Check every field; :class:`ProblemError` names ``prefix.field``."""
+        """Check every field; :class:`SpecError` names ``prefix.field``."""
         if not isinstance(self.name, str) or not self.name:
-            raise ProblemError(f"{prefix}.name", "must be a non-empty string")
+            raise SpecError(f"{prefix}.name", "must be a non-empty string")
         if not isinstance(self.model, EnergyModel):
-            raise ProblemError(f"{prefix}.model", f"must be an EnergyModel, got {type(self.model).__name__}")
+            raise SpecError(f"{prefix}.model", f"must be an EnergyModel, got {type(self.model).__name__}")
         if not isinstance(self.battery, BatteryModel):
-            raise ProblemError(f"{prefix}.battery", "must implement the battery protocol (usable_j, feasible, reserve_time_s)")
+            raise SpecError(f"{prefix}.battery", "must implement the battery protocol (usable_j, feasible, reserve_time_s)")
         for name in ("count", "max_parcels"):
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
-                raise ProblemError(f"{prefix}.{name}", f"must be a positive integer, got {value!r}")
+                raise SpecError(f"{prefix}.{name}", f"must be a positive integer, got {value!r}")
         _number(f"{prefix}.capacity_kg", self.capacity_kg, allow_inf=True, positive=True)
         _number(f"{prefix}.turnaround_s", self.turnaround_s)
         if self.service_mode not in ("ground", "hover"):
-            raise ProblemError(f"{prefix}.service_mode", f"must be 'ground' or 'hover', got {self.service_mode!r}")
+            raise SpecError(f"{prefix}.service_mode", f"must be 'ground' or 'hover', got {self.service_mode!r}")
         for name in ("takeoff_s", "cruise_s", "landing_s", "distance_m"):
             object.__setattr__(self, name, _matrix(f"{prefix}.{name}", getattr(self, name), n_nodes))
 
@@ -182,13 +178,13 @@ class MultiTripProblem:
 
     def __post_init__(self):
         if not isinstance(self.name, str):
-            raise ProblemError("name", "must be a string")
+            raise SpecError("name", "must be a string")
         parcel = np.asarray(self.parcel_kg, dtype=float)
         if parcel.ndim != 1 or parcel.size < 2:
-            raise ProblemError("parcel_kg", "must be a vector over the depot and at least one customer")
+            raise SpecError("parcel_kg", "must be a vector over the depot and at least one customer")
         n = parcel.size
         if not np.all(np.isfinite(parcel[1:])) or np.any(parcel[1:] < 0):
-            raise ProblemError("parcel_kg", "must hold finite non-negative masses")
+            raise SpecError("parcel_kg", "must hold finite non-negative masses")
         parcel = parcel.copy()
         parcel[0] = 0.0
         object.__setattr__(self, "parcel_kg", parcel)
@@ -196,31 +192,31 @@ class MultiTripProblem:
         for name, (value, default) in vectors.items():
             arr = np.full(n, default) if value is None else np.asarray(value, dtype=float).copy()
             if arr.shape != (n,):
-                raise ProblemError(name, f"must have {n} entries (depot and customers), got shape {arr.shape}")
+                raise SpecError(name, f"must have {n} entries (depot and customers), got shape {arr.shape}")
             if np.any(np.isnan(arr)) or np.any(arr < 0):
-                raise ProblemError(name, "must hold non-negative numbers")
+                raise SpecError(name, "must hold non-negative numbers")
             arr[0] = default
             object.__setattr__(self, name, arr)
         if not np.all(np.isfinite(self.service_s)) or not np.all(np.isfinite(self.ready_s)):
-            raise ProblemError("service_s" if not np.all(np.isfinite(self.service_s)) else "ready_s", "must be finite")
+            raise SpecError("service_s" if not np.all(np.isfinite(self.service_s)) else "ready_s", "must be finite")
         bad = np.flatnonzero(self.ready_s > self.due_s)
         if bad.size:
-            raise ProblemError(f"due_s[{int(bad[0])}]", f"due {self.due_s[bad[0]]} s is before ready {self.ready_s[bad[0]]} s")
+            raise SpecError(f"due_s[{int(bad[0])}]", f"due {self.due_s[bad[0]]} s is before ready {self.ready_s[bad[0]]} s")
         _number("horizon_s", self.horizon_s, allow_inf=True, positive=True)
         if not isinstance(self.fleet, tuple) or not self.fleet:
-            raise ProblemError("fleet", "must be a non-empty tuple of DroneClass")
+            raise SpecError("fleet", "must be a non-empty tuple of DroneClass")
         for k, cls in enumerate(self.fleet):
             if not isinstance(cls, DroneClass):
-                raise ProblemError(f"fleet[{k}]", f"must be a DroneClass, got {type(cls).__name__}")
+                raise SpecError(f"fleet[{k}]", f"must be a DroneClass, got {type(cls).__name__}")
             cls.validate(n, f"fleet[{k}]")
-        object.__setattr__(self, "objective", objective_names(self.objective, ProblemError))
+        object.__setattr__(self, "objective", objective_names(self.objective, SpecError))
         if self.coordinates is not None:
             coords = np.asarray(self.coordinates, dtype=float)
             if coords.shape != (n, 2):
-                raise ProblemError("coordinates", f"must have shape ({n}, 2), got {coords.shape}")
+                raise SpecError("coordinates", f"must have shape ({n}, 2), got {coords.shape}")
             object.__setattr__(self, "coordinates", coords)
-        object.__setattr__(self, "node_ids", node_labels(self.node_ids, n, ProblemError))
-        object.__setattr__(self, "energy_cost_per_kwh", energy_price(self.energy_cost_per_kwh, ProblemError))
+        object.__setattr__(self, "node_ids", node_labels(self.node_ids, n, SpecError))
+        object.__setattr__(self, "energy_cost_per_kwh", energy_price(self.energy_cost_per_kwh, SpecError))
 
     @property
     def n_customers(self) -> int:
@@ -277,7 +273,7 @@ def legs_from_points(points: np.ndarray, drone: Drone, metric: str = "euclidean"
     """
     p = np.asarray(points, dtype=float)
     if metric not in ("euclidean", "haversine"):
-        raise ProblemError("metric", f"must be 'euclidean' or 'haversine', got {metric!r}")
+        raise SpecError("metric", f"must be 'euclidean' or 'haversine', got {metric!r}")
     if metric == "euclidean":
         d = distance_m(p, "xy")
     else:

@@ -9,7 +9,7 @@ import pytest
 
 from truckdrone.energy.errors import InputError
 from truckdrone.instances import detect_format, read_problem, read_solution
-from truckdrone.instances.errors import FormatError, SolutionError
+from truckdrone.energy.errors import FormatError, SolutionError
 from truckdrone.instances.mfstsp import read_locations, read_truck_times, read_vehicles
 from truckdrone.routing.evaluate import evaluate
 from tests.conftest import DATA

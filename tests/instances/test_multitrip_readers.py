@@ -14,7 +14,7 @@ from truckdrone.energy import preset
 from truckdrone.energy.errors import InputError
 from truckdrone.energy.specs import LB_TO_KG
 from truckdrone.instances.cheng import read_cheng
-from truckdrone.instances.errors import FormatError
+from truckdrone.energy.errors import FormatError
 from truckdrone.instances.mfstsp_multitrip import read_mfstsp_multitrip
 from truckdrone.instances.multitrip_json import read_multitrip_json
 from truckdrone.cli.main import main

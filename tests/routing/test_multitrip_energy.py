@@ -15,7 +15,7 @@ from truckdrone.routing.multitrip.evaluate import trip_energy
 from truckdrone.routing.multitrip.generate import generate
 from truckdrone.routing.multitrip.monotone import pruning_rule
 from truckdrone.routing.multitrip.pool import enumerate_trips
-from truckdrone.routing.multitrip.problem import ProblemError
+from truckdrone.energy.errors import SpecError
 from truckdrone.routing.multitrip.trips import evaluate_trips
 
 
@@ -113,13 +113,13 @@ def test_lower_bound_pruning_is_exact_for_a_non_monotone_model(vehicles):
 
 def test_problem_validation_names_the_field():
     problem = generate(3, 1)
-    with pytest.raises(ProblemError, match="objective"):
+    with pytest.raises(SpecError, match="objective"):
         dataclasses.replace(problem, objective=("speed",))
-    with pytest.raises(ProblemError, match=r"fleet\[0\].count"):
+    with pytest.raises(SpecError, match=r"fleet\[0\].count"):
         dataclasses.replace(problem, fleet=(dataclasses.replace(problem.fleet[0], count=0),))
-    with pytest.raises(ProblemError, match="parcel_kg"):
+    with pytest.raises(SpecError, match="parcel_kg"):
         dataclasses.replace(problem, parcel_kg=np.array([0.0, -1.0, 0.2, 0.3]))
-    with pytest.raises(ProblemError, match=r"due_s\[1\]"):
+    with pytest.raises(SpecError, match=r"due_s\[1\]"):
         dataclasses.replace(problem, ready_s=np.array([0.0, 50.0, 0, 0]), due_s=np.array([0.0, 10.0, 99, 99]))
-    with pytest.raises(ProblemError, match=r"fleet\[0\].cruise_s"):
+    with pytest.raises(SpecError, match=r"fleet\[0\].cruise_s"):
         dataclasses.replace(problem, fleet=(dataclasses.replace(problem.fleet[0], cruise_s=np.zeros((2, 2))),))
