@@ -32,6 +32,8 @@ def add_parser(sub) -> None:
     _common(q)
     q.add_argument("--solution", required=True)
     q.add_argument("--plot", default=None, help="PNG map of the truck route and sorties")
+    q.add_argument("--html", default=None, metavar="FILE",
+                   help="self-contained HTML report: map, timeline, energy by flight phase, summary")
     add_no_clobber(q)
     q.set_defaults(func=cmd_show)
 
@@ -83,9 +85,15 @@ def cmd_show(args):
         with open_output(args.plot, binary=True) as fh:
             plot_solution(problem, solution, fh)
         doc["plot"] = args.plot
+    if args.html:
+        from truckdrone.routing.html_report import report
+
+        doc["html"] = str(report(problem, solution).write_html(args.html))
     if args.json:
         return doc
     text = schedule_text(problem, ev)
     if args.plot:
         text += f"\nmap written to {doc['plot']}"
+    if args.html:
+        text += f"\nreport written to {doc['html']}"
     return {"_text": text}

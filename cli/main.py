@@ -23,6 +23,7 @@ from truckdrone.instances.atomic import output_policy
 
 COMMAND_MODULES = [
     "truckdrone.cli.benchmark_cmd",
+    "truckdrone.cli.compare_cmd",
     "truckdrone.cli.energy_cmd",
     "truckdrone.cli.evaluate_cmd",
     "truckdrone.cli.solve_cmd",

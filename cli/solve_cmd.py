@@ -32,6 +32,8 @@ def add_parser(sub) -> None:
     q.add_argument("--out", default=None, help="write the solution as truckdrone JSON")
     q.add_argument("--write-mfstsp-solution", default=None, help="write Murray & Raj's tbl_solutions layout")
     q.add_argument("--plot", default=None, help="PNG map of the plan")
+    q.add_argument("--html", default=None, metavar="FILE",
+                   help="self-contained HTML report: map, timeline, energy by flight phase, summary")
     add_no_clobber(q)
     q.add_argument("--bound", type=float, default=None, metavar="S",
                    help="also compute a lower bound on the makespan (routing.fstsp.bound), CP-SAT limited to S s")
@@ -149,6 +151,10 @@ def cmd_solve(args):
         with open_output(args.plot, binary=True) as fh:
             plot_solution(problem, solution, fh, title=f"{problem.name}: {result.objective_s:.1f} s")
         doc["plot"] = args.plot
+    if args.html:
+        from truckdrone.routing.html_report import report
+
+        doc["html"] = str(report(problem, result).write_html(args.html))
     if args.json:
         return doc
     from truckdrone.routing.report import schedule_text
@@ -161,7 +167,7 @@ def cmd_solve(args):
         lines.append("energy and emissions (truck: diesel van, Figliozzi 2018 Table 3):")
         lines.append(table[["deliveries", "energy_wh", "co2e_kg", "energy_wh_per_delivery",
                             "co2e_kg_per_delivery"]].to_string(float_format=lambda v: f"{v:.3f}"))
-    for key in ("out", "mfstsp_solution", "plot"):
+    for key in ("out", "mfstsp_solution", "plot", "html"):
         if key in doc:
             lines.append(f"written: {doc[key]}")
     return {"_text": "\n".join(lines)}
