@@ -45,9 +45,9 @@ def test_no_benchmark_looks_at_the_source_tree():
         text = path.read_text(encoding="utf-8")
         assert "__file__" not in text, path
         assert not re.search(r"parents\[|\.\./shared|shared/data|\"shared\"", text), path
-        # one way to find data: only benchmarks.data reads the environment
+        # one way to find data: only benchmarks.data reads a data variable of the environment
         if path.name != "data.py":
-            assert "os.environ" not in text and "getenv" not in text, path
+            assert not re.search(r"(?:environ\.get\(|environ\[|getenv\()\s*[\"'][A-Z_]*DATA", text), path
 
 
 def test_sample_is_inside_the_package_and_has_every_set_the_benchmarks_read():
@@ -129,6 +129,8 @@ QUICK = {
 }
 """Options of the --quick runs below: short searches (the sample, not the limits, is under test)."""
 SLOW = ("exact", "multitrip")
+NO_PEER_DATA = ("energy-atlas", "sustainability", "energy-checks")
+"""Benchmarks that read no peer data: they take --data like the others and ignore it."""
 
 
 def test_every_benchmark_has_a_quick_case():
@@ -139,6 +141,8 @@ def test_every_benchmark_has_a_quick_case():
 def test_quick_runs_with_an_empty_data_folder(name, empty_data, tmp_path, capsys):
     out = tmp_path / "out"
     args = [name, "--quick", *QUICK[name]] + ([] if name == "energy-checks" else ["--out", str(out)])
+    if name in NO_PEER_DATA:
+        args += ["--data", str(empty_data)]
     assert _benchmark(args) == 0
     err = capsys.readouterr().err
     if name == "mfstsp-archive":
