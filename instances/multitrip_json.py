@@ -34,7 +34,8 @@ from truckdrone.energy import Battery, get_model, preset
 from truckdrone.energy.errors import InputError
 from truckdrone.instances.atomic import write_text_atomic
 from truckdrone.energy.errors import FormatError
-from truckdrone.routing.multitrip.problem import DroneClass, MultiTripProblem, legs_from_points
+from truckdrone.routing.legs import drone_legs
+from truckdrone.routing.multitrip.problem import DroneClass, MultiTripProblem
 
 FORMAT = "truckdrone-multitrip"
 
@@ -70,6 +71,8 @@ def read_multitrip_json(path) -> MultiTripProblem:
     if doc.get("version", 1) != 1:
         raise FormatError(path, f"unsupported version {doc.get('version')!r}", field="version")
     metric = _get(doc, "metric", "top level", path, str, "euclidean")
+    if metric not in ("euclidean", "haversine"):
+        raise FormatError(path, f"must be 'euclidean' or 'haversine', got {metric!r}", field="metric")
     points = [_point(_get(doc, "depot", "top level", path), "depot", path)]
     customers = _get(doc, "customers", "top level", path, list)
     if not customers:
@@ -106,7 +109,7 @@ def read_multitrip_json(path) -> MultiTripProblem:
                 drone = drone.with_(max_payload_kg=cap)
             model = get_model(_get(e, "energy", where, path, str), drone, p.environment,
                               **_get(e, "model_params", where, path, dict, {}))
-            tt, ft, lt, d = legs_from_points(pts, drone, metric=metric)
+            tt, ft, lt, d = drone_legs(pts, drone, "latlon" if metric == "haversine" else "xy", yaw_s=0.0)
             fleet.append(DroneClass(name=_get(e, "name", where, path, str, f"class{k}"), model=model, battery=battery,
                                     count=_get(e, "count", where, path, int), takeoff_s=tt, cruise_s=ft, landing_s=lt,
                                     distance_m=d, capacity_kg=cap,

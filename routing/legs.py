@@ -64,19 +64,21 @@ def truck_times_s(coords: np.ndarray, speed_m_s: float, metric: str, system: str
     return distance_m(coords, system, metric) / float(speed_m_s)
 
 
-def drone_legs(coords: np.ndarray, drone: Drone, system: str = "xy"):
+def drone_legs(coords: np.ndarray, drone: Drone, system: str = "xy", yaw_s: float | None = None):
     """Take-off, cruise, landing times [s] and horizontal distances [m] of every leg i → j.
 
-    Take-off climbs to the cruise altitude at the take-off speed and turns up
-    to 180° at the yaw rate (as Murray & Raj, ``docs/formats.md`` §"Drone leg times");
-    cruise covers the straight-line distance at the cruise speed; landing
-    descends at the landing speed.  A leg between two nodes at the same place
-    takes no time.
+    Take-off climbs to the cruise altitude at the take-off speed and turns,
+    for ``yaw_s`` [s] or, by default, up to 180° at the drone's yaw rate (as
+    Murray & Raj, ``docs/formats.md`` §"Drone leg times"); cruise covers the
+    straight-line distance at the cruise speed; landing descends at the
+    landing speed.  A leg between two nodes at the same place takes no time.
     """
     d = distance_m(coords, system, "euclidean")
-    moving = d > 0
-    yaw = 0.0 if not np.isfinite(drone.yaw_rate_deg_s) else 180.0 / drone.yaw_rate_deg_s
+    moving = d > 1e-9
+    if yaw_s is None:
+        yaw_s = 0.0 if not np.isfinite(drone.yaw_rate_deg_s) else 180.0 / drone.yaw_rate_deg_s
+    yaw = float(yaw_s)
     takeoff = np.where(moving, drone.cruise_altitude_m / drone.takeoff_speed_m_s + yaw, 0.0)
     landing = np.where(moving, drone.cruise_altitude_m / drone.landing_speed_m_s, 0.0)
     cruise = np.where(moving, d / drone.cruise_speed_m_s, 0.0)
-    return takeoff, cruise, landing, d
+    return takeoff, cruise, landing, np.where(moving, d, 0.0)

@@ -20,13 +20,13 @@ import time
 
 from truckdrone.energy.errors import InputError
 from truckdrone.routing.multitrip.evaluate import evaluate
-from truckdrone.routing.multitrip.problem import DroneClass, MultiTripProblem, legs_from_points
+from truckdrone.routing.multitrip.problem import DroneClass, MultiTripProblem
 from truckdrone.routing.multitrip.solution import MultiTripEvaluation, MultiTripSolution, Trip
 from truckdrone.routing.multitrip.trips import evaluate_trips
 from truckdrone.routing.result import Result, Statistics
 
 __all__ = ["DroneClass", "MultiTripEvaluation", "MultiTripProblem", "MultiTripSolution", "Trip",
-           "evaluate", "legs_from_points", "servable_customers", "solve"]
+           "evaluate", "servable_customers", "solve"]
 
 HEURISTIC_PAIR_SHARE = 0.1
 """Share of the heuristic's time limit spent enumerating one- and two-customer trips for recombination."""

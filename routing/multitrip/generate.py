@@ -7,7 +7,8 @@ import math
 import numpy as np
 
 from truckdrone.energy import get_model, preset
-from truckdrone.routing.multitrip.problem import DroneClass, MultiTripProblem, legs_from_points
+from truckdrone.routing.legs import drone_legs
+from truckdrone.routing.multitrip.problem import DroneClass, MultiTripProblem
 
 
 def generate(n_customers: int, n_drones: int = 2, seed: int = 0, energy: str = "rh", drone_preset: str = "zhang-small",
@@ -50,7 +51,7 @@ def generate(n_customers: int, n_drones: int = 2, seed: int = 0, energy: str = "
     cap = capacity_kg if capacity_kg is not None else max(2.0 * p.drone.payload_kg, parcel_kg[1])
     drone = p.drone.with_(max_payload_kg=max(cap, p.drone.payload_kg))
     model = get_model(energy, drone, p.environment, **(model_params or {}))
-    tt, ft, lt, d = legs_from_points(points, drone)
+    tt, ft, lt, d = drone_legs(points, drone, yaw_s=0.0)
     ready = due = None
     if time_windows:
         ready = np.r_[0.0, rng.uniform(0.0, 3600.0, size=n_customers).round(0)]

@@ -22,7 +22,6 @@ from truckdrone.energy.battery import BatteryModel
 from truckdrone.energy.errors import SpecError
 from truckdrone.energy.models.base import EnergyModel
 from truckdrone.energy.specs import Drone
-from truckdrone.routing.legs import EARTH_RADIUS_M, distance_m, haversine_m
 from truckdrone.routing.problem import ENERGY_COST_PER_KWH, ServiceMode, energy_price, node_labels, objective_names
 
 
@@ -247,40 +246,3 @@ class MultiTripProblem:
     def has_time_windows(self) -> bool:
         """Whether any customer has a window narrower than [0, ∞)."""
         return bool(np.any(self.ready_s[1:] > 0) or np.any(np.isfinite(self.due_s[1:])))
-
-
-def legs_from_points(points: np.ndarray, drone: Drone, metric: str = "euclidean", yaw_s: float = 0.0,
-                     earth_radius_m: float = EARTH_RADIUS_M) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Climb, cruise and descent times [s] and distances [m] of every leg between ``points``.
-
-    Each leg climbs vertically to ``drone.cruise_altitude_m`` at
-    ``drone.takeoff_speed_m_s`` (plus ``yaw_s`` turning at climb power),
-    cruises the straight distance at ``drone.cruise_speed_m_s`` and descends
-    at ``drone.landing_speed_m_s``.  A leg between coincident points takes no
-    time.
-
-    Parameters
-    ----------
-    points : ndarray, shape (n, 2)
-        (x, y) in m for ``metric="euclidean"``; (lat, lon) in degrees for
-        ``metric="haversine"``.
-    drone : Drone
-    metric : {"euclidean", "haversine"}
-    yaw_s : float
-        Turning time added to each take-off [s].
-    earth_radius_m : float
-        Earth radius of the haversine distance [m].
-    """
-    p = np.asarray(points, dtype=float)
-    if metric not in ("euclidean", "haversine"):
-        raise SpecError("metric", f"must be 'euclidean' or 'haversine', got {metric!r}")
-    if metric == "euclidean":
-        d = distance_m(p, "xy")
-    else:
-        d = haversine_m(p[:, None, 0], p[:, None, 1], p[None, :, 0], p[None, :, 1], earth_radius_m)
-    moving = d > 1e-9
-    alt = drone.cruise_altitude_m
-    tt = np.where(moving, alt / drone.takeoff_speed_m_s + yaw_s, 0.0)
-    lt = np.where(moving, alt / drone.landing_speed_m_s, 0.0)
-    ft = np.where(moving, d / drone.cruise_speed_m_s, 0.0)
-    return tt, ft, lt, np.where(moving, d, 0.0)

@@ -2,7 +2,7 @@
 
 A trip with customers c₁ … c_m of class ``k`` is flown as m + 1 legs
 0 → c₁ → … → c_m → 0.  Each leg is a climb, a cruise and a descent
-(:func:`routing.multitrip.problem.legs_from_points`) flown with the payload
+(:func:`truckdrone.routing.legs.drone_legs`) flown with the payload
 then on board: all m parcels on the first leg, one fewer after each stop.  At
 each customer the service time is spent on the ground (no energy) or
 hovering with the parcel still on board (``DroneClass.service_mode``).  The
