@@ -19,6 +19,8 @@ def _common(q) -> None:
     q.add_argument("--energy", default=None, help="energy model (default: mfstsp-nonlinear for mFSTSP folders)")
     q.add_argument("--endurance-min", type=float, default=None, help="Murray & Chu instances: drone endurance [min]")
     q.add_argument("--rules", default=None, choices=["mc", "fm", "po"], help="Murray & Chu rule reading")
+    q.add_argument("--problem", dest="problem_kind", default=None, choices=["multitrip"],
+                   help="multitrip: read a Murray & Raj folder as a drone-only problem (as solve --problem multitrip)")
     q.add_argument("--json", action="store_true")
 
 
@@ -48,7 +50,8 @@ def _problem_for(args, solution_path: Path):
     implied = solution_problem_options(solution_path)
     vehicles = vehicles or implied.get("vehicles")
     drones = drones or implied.get("n_uavs")
-    return load_problem(args.problem, args.format, vehicles, drones, args.energy, args.endurance_min, args.rules)
+    return load_problem(args.problem, args.format, vehicles, drones, args.energy, args.endurance_min, args.rules,
+                        drones_only=args.problem_kind == "multitrip")
 
 
 def cmd_evaluate(args):
