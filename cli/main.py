@@ -87,7 +87,7 @@ def main(argv: list[str] | None = None) -> int:
         except BrokenPipeError:  # the reader (e.g. head) closed the pipe
             sys.stderr.close()
             return 0
-    return 0
+    return getattr(args, "exit_status", 0)
 
 
 if __name__ == "__main__":

@@ -12,7 +12,8 @@ from truckdrone.instances import write_solution
 from truckdrone.instances.atomic import open_output
 from truckdrone.routing.report import summary
 from truckdrone.routing.solve import solve
-from truckdrone.routing.stop import MaxRuntime
+from truckdrone.routing.stop import Interrupt, MaxRuntime
+from truckdrone.cli.signals import catch_stop_signals, exit_status
 
 
 def add_parser(sub) -> None:
@@ -91,12 +92,31 @@ def cmd_solve(args):
     if args.bound is not None and problem.kind not in ("tsp", "fstsp", "mfstsp"):
         raise InputError("--bound applies to a truck with carried drones (FSTSP / mFSTSP), not to "
                          f"{problem.kind} problems")
+    interrupt = Interrupt()
+    with catch_stop_signals(interrupt, notice=not args.quiet):
+        doc = _solve_and_write(args, problem, interrupt)
+        if interrupt.is_set:  # SIGINT / SIGTERM: the best plan so far was reported and written
+            args.exit_status = exit_status(interrupt.signal)
+    return doc
+
+
+def _solve_and_write(args, problem, interrupt: Interrupt):
+    """Solve until the limits or ``interrupt``, write the requested files, return the report.
+
+    After an interrupt the status is ``interrupted`` and no lower bound is computed.
+    """
+    stop = MaxRuntime(args.time_limit) | interrupt
     progress = _progress(not args.quiet)
-    result = solve(problem, stop=MaxRuntime(args.time_limit), method=args.method, seed=args.seed, progress=progress)
+    result = solve(problem, stop=stop, method=args.method, seed=args.seed, progress=progress)
     if progress and sys.stderr.isatty():
         print(file=sys.stderr)
-    if args.bound is not None:
+    interrupted = interrupt.is_set
+    if args.bound is not None and not interrupted:
         result = _with_bound(problem, result, args.bound)
+    if interrupted:
+        from dataclasses import replace
+
+        result = replace(result, status="interrupted")
     if result.solution is None:
         return {"problem": problem.name, "problem_class": problem.kind, "objective_s": None, "feasible": False,
                 "status": result.status, "bound_s": _num(result.bound_s), "runtime_s": result.runtime_s,

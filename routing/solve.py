@@ -76,7 +76,7 @@ def solve(problem: Problem, stop: StoppingCriterion | None = None, method: str =
             return pdstsp.solve_exact(problem, clock, seed)
         return pdstsp.solve_heuristic(problem, stop, seed)
     if method == "exact":
-        return solve_truck_exact(problem, time_limit_s=clock, warm_start=initial, seed=seed)
+        return solve_truck_exact(problem, time_limit_s=clock, warm_start=initial, seed=seed, stop=stop)
     return solve_truck(problem, stop=stop, seed=seed, initial=initial, progress=progress)
 
 

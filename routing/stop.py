@@ -167,3 +167,44 @@ class Phase(StoppingCriterion):
         if not math.isfinite(whole) or left <= 0:
             return whole if left > 0 else 0.0
         return whole * (self.end - self.stop.fraction_done()) / left
+
+
+class Interrupt(StoppingCriterion):
+    """Stop once :meth:`set` was called: from a signal handler, another thread or a callback.
+
+    An interrupted criterion reports its progress as complete and no time
+    left, so that phased searches (:class:`Phase`) end every later phase at
+    once too.  Combine it with the run's own limit::
+
+        interrupt = Interrupt()
+        stop = MaxRuntime(60) | interrupt
+        # a SIGINT handler calls interrupt.set(signal.SIGINT)
+
+    Attributes
+    ----------
+    signal : int or None
+        The signal number given to :meth:`set` (None before, or when set without one).
+    """
+
+    def __init__(self):
+        self._set = False
+        self.signal: int | None = None
+
+    def set(self, signal: int | None = None) -> None:
+        """Ask the search to stop at its next check."""
+        self.signal = signal
+        self._set = True
+
+    @property
+    def is_set(self) -> bool:
+        """Whether :meth:`set` was called."""
+        return self._set
+
+    def __call__(self, best: float) -> bool:
+        return self._set
+
+    def fraction_done(self) -> float:
+        return 1.0 if self._set else 0.0
+
+    def remaining_s(self) -> float:
+        return 0.0 if self._set else math.inf

@@ -46,6 +46,8 @@ def _two_starts(data: Data, inserter: Inserter, stop: StoppingCriterion, rng: ra
     if params.relaxation_time_s <= 0:
         return alns(data, plan, timing, stop, rng, inserter, params, started, progress)
     best = alns(data, plan, timing, Phase(stop, 0.0, 0.5), rng, inserter, params, started, progress)
+    if stop.fraction_done() >= 1.0:  # the run ended during the first start (an Interrupt, or no time left)
+        return best
     second = Phase(stop, 0.5, 1.0)
     left = second.remaining_s()
     if math.isfinite(left):
