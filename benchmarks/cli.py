@@ -41,7 +41,7 @@ def benchmark_main(run: Callable[..., dict], description: str, default_out: str,
                    extend: Callable[[argparse.ArgumentParser], None] | None = None,
                    extra: Callable[[argparse.Namespace], dict] | None = None) -> int:
     """Parse ``argv``, call ``run(out_dir, ...)``, print its summary; exit status 2 on bad input."""
-    parser = argparse.ArgumentParser(description=description)
+    parser = argparse.ArgumentParser(prog=f"python -m {sys.modules[run.__module__].__spec__.name}", description=description)
     add_run_arguments(parser, default_out)
     if extend is not None:
         extend(parser)

@@ -129,7 +129,7 @@ def run(quick: bool = False) -> dict:
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(prog=f"python -m {__spec__.name}", description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="100 000 sorties instead of 1 000 000")
     parser.add_argument("--json", action="store_true", help="print the figures as JSON")
     add_data_argument(parser)

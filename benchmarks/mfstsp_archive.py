@@ -242,7 +242,7 @@ def _ints(text: str) -> list[int]:
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap = argparse.ArgumentParser(prog=f"python -m {__spec__.name}", description=__doc__.split("\n")[0])
     ap.add_argument("--quick", action="store_true", help="3 problems per size, vehicles 101 and 104, short runs")
     ap.add_argument("--sizes", type=_ints, default=[8, 10, 25, 50, 100])
     ap.add_argument("--vehicles", type=_ints, default=[101, 102, 103, 104])
