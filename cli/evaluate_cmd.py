@@ -74,7 +74,7 @@ def cmd_evaluate(args):
 
 
 def cmd_show(args):
-    check_outputs({"--plot": args.plot})
+    check_outputs({"--plot": args.plot, "--html": args.html})
     check_png(args.plot)
     path = Path(args.solution)
     problem = _problem_for(args, path)
@@ -91,7 +91,9 @@ def cmd_show(args):
     if args.html:
         from truckdrone.routing.html_report import report
 
-        doc["html"] = str(report(problem, solution).write_html(args.html))
+        with open_output(args.html) as fh:
+            report(problem, solution).write_html(fh)
+        doc["html"] = args.html
     if args.json:
         return doc
     text = schedule_text(problem, ev)

@@ -83,7 +83,8 @@ def cmd_solve(args):
         raise InputError(f"--time-limit must be positive, got {args.time_limit}")
     if args.bound is not None and not args.bound > 0:
         raise InputError(f"--bound must be a positive time limit [s], got {args.bound}")
-    check_outputs({"--out": args.out, "--write-mfstsp-solution": args.write_mfstsp_solution, "--plot": args.plot})
+    check_outputs({"--out": args.out, "--write-mfstsp-solution": args.write_mfstsp_solution, "--plot": args.plot,
+                   "--html": args.html})
     check_png(args.plot)
     problem = load_problem(args.problem, args.format, args.vehicles, args.drones, args.energy,
                            args.endurance_min, args.rules, drones_only=args.problem_kind == "multitrip")
@@ -174,7 +175,9 @@ def _solve_and_write(args, problem, interrupt: Interrupt):
     if args.html:
         from truckdrone.routing.html_report import report
 
-        doc["html"] = str(report(problem, result).write_html(args.html))
+        with open_output(args.html) as fh:
+            report(problem, result).write_html(fh)
+        doc["html"] = args.html
     if args.json:
         return doc
     from truckdrone.routing.report import schedule_text

@@ -196,7 +196,10 @@ def open_output(path, binary: bool = False, newline: str | None = None, append: 
             yield fh
         return
     folder = target.path.parent
-    fd, tmp = tempfile.mkstemp(dir=folder, prefix=f".{target.path.name}.", suffix=".tmp")
+    try:
+        fd, tmp = tempfile.mkstemp(dir=folder, prefix=f".{target.path.name}.", suffix=".tmp")
+    except PermissionError:
+        raise OutputError(path, f"cannot create a file in {folder}: permission denied") from None
     try:
         with os.fdopen(fd, "wb" if binary else "w", **text_args) as fh:
             yield fh

@@ -695,8 +695,8 @@ def write_html(path, *parts: Report | Comparison, title: str | None = None) -> P
 
     Parameters
     ----------
-    path : str or Path
-        The file to write (UTF-8).
+    path : str, Path or text file
+        The file to write (UTF-8), or an open text file to write the page to.
     *parts : Report or Comparison
         In page order; a comparison is followed by the report of each of its plans.
     title : str, optional
@@ -734,6 +734,9 @@ def write_html(path, *parts: Report | Comparison, title: str | None = None) -> P
             f"<title>{html.escape(title)}</title><style>{_STYLE}</style>"
             f"<script type=\"text/javascript\">{get_plotlyjs()}</script></head>\n<body>"
             f"<h1>{html.escape(title)}</h1><nav>{links}</nav>\n" + "\n".join(body) + "\n</body></html>\n")
+    if hasattr(path, "write"):  # an open text file (the command line hands one from instances.atomic)
+        path.write(page)
+        return path
     path = Path(path)
     path.write_text(page, encoding="utf-8")
     return path
