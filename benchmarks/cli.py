@@ -15,6 +15,7 @@ import sys
 from typing import Callable
 
 from truckdrone.benchmarks.data import add_data_argument
+from truckdrone.benchmarks.index import write_index
 from truckdrone.energy.errors import InputError
 from truckdrone.benchmarks.sweep import EXECUTORS, SweepError
 
@@ -54,6 +55,9 @@ def benchmark_main(run: Callable[..., dict], description: str, default_out: str,
     except SweepError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 1
+    index = write_index(args.out, summary, description)
+    if index is not None:
+        summary["index"] = str(index)
     if args.json:
         print(json.dumps(summary, indent=2, default=str))
     else:

@@ -26,6 +26,7 @@ BENCHMARKS = {
     "multitrip": "truckdrone.benchmarks.multitrip",
     "sustainability": "truckdrone.benchmarks.sustainability",
     "energy-checks": "truckdrone.benchmarks.energy_checks",
+    "report-render": "truckdrone.benchmarks.report_render",
 }
 """Benchmark name → module."""
 

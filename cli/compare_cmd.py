@@ -63,7 +63,17 @@ def cmd_compare(args):
     rows = [{k: _num(v.item() if hasattr(v, "item") else v) for k, v in row.items()}
             for row in comparison.frame.to_dict(orient="records")]
     if args.json:
-        doc = {"problem": name, "models": models, "time_limit_s": args.time_limit, "evaluations": rows}
+        plans = {}
+        for m, r in results.items():
+            sol = r.solution
+            plans[m] = {"status": r.status, "objective_s": _num(r.objective_s),
+                        "truck_route": list(sol.truck_route) if sol else [],
+                        "sorties": [{"drone": s.drone, "launch": s.launch, "customers": list(s.customers),
+                                     "recovery": s.recovery} for s in sol.sorties] if sol else [],
+                        "trips": [{"drone": t.drone, "customers": list(t.customers), "start_s": t.start_s}
+                                  for t in sol.trips] if sol else []}
+        doc = {"problem": name, "models": models, "time_limit_s": args.time_limit, "plans": plans,
+               "evaluations": rows}
         if args.html:
             doc["html"] = args.html
         return doc

@@ -126,10 +126,11 @@ QUICK = {
     "mfstsp-archive": ["--time-limit", "0.1", "--uavs", "1", "--workers", "1"],
     "exact": ["--time-limit", "1"],
     "multitrip": ["--time-limit", "1"],
+    "report-render": ["--customers", "8", "--time-limit", "1", "--repeats", "1"],
 }
 """Options of the --quick runs below: short searches (the sample, not the limits, is under test)."""
 SLOW = ("exact", "multitrip")
-NO_PEER_DATA = ("energy-atlas", "sustainability", "energy-checks")
+NO_PEER_DATA = ("energy-atlas", "sustainability", "energy-checks", "report-render")
 """Benchmarks that read no peer data: they take --data like the others and ignore it."""
 
 
