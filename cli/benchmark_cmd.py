@@ -24,6 +24,7 @@ BENCHMARKS = {
     "mfstsp-archive": "truckdrone.benchmarks.mfstsp_archive",
     "exact": "truckdrone.benchmarks.exact",
     "multitrip": "truckdrone.benchmarks.multitrip",
+    "multitrip-cheng": "truckdrone.benchmarks.multitrip_cheng",
     "sustainability": "truckdrone.benchmarks.sustainability",
     "energy-checks": "truckdrone.benchmarks.energy_checks",
     "report-render": "truckdrone.benchmarks.report_render",
