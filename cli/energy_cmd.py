@@ -24,7 +24,7 @@ def add_parser(sub) -> None:
     q.set_defaults(func=cmd_drones)
 
     q = esub.add_parser("epm", help="power, energy per metre and range at one operating point")
-    q.add_argument("--model", required=True)
+    q.add_argument("--model", required=True, help="energy model name (truckdrone energy models)")
     q.add_argument("--drone", required=True, help="preset name (truckdrone energy drones)")
     q.add_argument("--payload", type=float, default=None, help="payload [kg] (default: the preset's)")
     q.add_argument("--speed", type=float, default=None, help="airspeed [m/s] (default: the preset's cruise speed)")
@@ -87,8 +87,8 @@ def cmd_epm(args):
 
 def _add_plot(esub) -> None:
     q = esub.add_parser("plot", help="E_pm and range against payload and airspeed (Zhang et al. Figs 4-7)")
-    q.add_argument("--drone", required=True)
-    q.add_argument("--models", default="ld,rh,r2,r3,liu,tseng,linear")
+    q.add_argument("--drone", required=True, help="preset name (truckdrone energy drones)")
+    q.add_argument("--models", default="ld,rh,r2,r3,liu,tseng,linear", help="energy models, separated by commas")
     q.add_argument("--out", required=True, help="PNG file")
     add_no_clobber(q)
     q.add_argument("--json", action="store_true")

@@ -32,7 +32,7 @@ def add_parser(sub) -> None:
 
     q = sub.add_parser("show", help="print a readable schedule and draw a map")
     _common(q)
-    q.add_argument("--solution", required=True)
+    q.add_argument("--solution", required=True, help="solution file (truckdrone JSON or a tbl_solutions CSV)")
     q.add_argument("--plot", default=None, help="PNG map of the truck route and sorties")
     q.add_argument("--html", default=None, metavar="FILE",
                    help="self-contained HTML report: map, timeline, energy by flight phase, summary")

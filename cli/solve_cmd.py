@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-import sys
 
 from truckdrone.cli.loading import FORMATS, load_problem
 from truckdrone.cli.output import add_no_clobber, check_outputs, check_png
@@ -12,14 +11,19 @@ from truckdrone.instances import write_solution
 from truckdrone.instances.atomic import open_output
 from truckdrone.routing.report import summary
 from truckdrone.routing.solve import solve
-from truckdrone.routing.stop import Interrupt, MaxRuntime
+from truckdrone.routing.stop import Interrupt, MaxIterations, MaxRuntime, MultipleCriteria
+from truckdrone.cli.progress import HEARTBEAT_S, Heartbeat, Watch
 from truckdrone.cli.signals import catch_stop_signals, exit_status
+
+DEFAULT_TIME_LIMIT_S = 10.0
+"""Wall time limit of a solve without --time-limit and --iterations [s]."""
 
 
 def add_parser(sub) -> None:
     q = sub.add_parser("solve", help="solve a problem")
     q.add_argument("problem", help="problem folder or file")
-    q.add_argument("--format", default="auto", choices=FORMATS)
+    q.add_argument("--format", default="auto", choices=FORMATS,
+                   help="problem file format; auto detects it from the file or folder")
     q.add_argument("--problem", dest="problem_kind", default=None, choices=["fstsp", "mfstsp", "multitrip"],
                    help="problem class (default: fstsp for 1 drone, mfstsp for more)")
     q.add_argument("--vehicles", default=None, help="mFSTSP vehicle file: 101-104 or a path (default 101)")
@@ -27,9 +31,14 @@ def add_parser(sub) -> None:
     q.add_argument("--energy", default=None, help="energy model name (truckdrone energy models)")
     q.add_argument("--endurance-min", type=float, default=None, help="Murray & Chu instances: endurance [min] (20 or 40)")
     q.add_argument("--rules", default=None, choices=["mc", "fm", "po"], help="Murray & Chu rule reading (default mc)")
-    q.add_argument("--method", default="heuristic", choices=["heuristic", "exact"])
-    q.add_argument("--time-limit", type=float, default=10.0, help="wall time limit [s]")
-    q.add_argument("--seed", type=int, default=0)
+    q.add_argument("--method", default="heuristic", choices=["heuristic", "exact"],
+                   help="heuristic search, or exact (proves optimality where the time allows)")
+    q.add_argument("--time-limit", type=float, default=None, metavar="S",
+                   help=f"wall time limit [s] (default {DEFAULT_TIME_LIMIT_S:g}, or none with --iterations)")
+    q.add_argument("--iterations", type=int, default=None, metavar="N",
+                   help="stop the heuristic after N search iterations: with --seed the plan is repeatable "
+                        "(with --time-limit too, whichever comes first)")
+    q.add_argument("--seed", type=int, default=0, help="seed of the search's random choices")
     q.add_argument("--out", default=None, help="write the solution as truckdrone JSON")
     q.add_argument("--write-mfstsp-solution", default=None, help="write Murray & Raj's tbl_solutions layout")
     q.add_argument("--plot", default=None, help="PNG map of the plan")
@@ -38,22 +47,10 @@ def add_parser(sub) -> None:
     add_no_clobber(q)
     q.add_argument("--bound", type=float, default=None, metavar="S",
                    help="also compute a lower bound on the makespan (routing.fstsp.bound), CP-SAT limited to S s")
-    q.add_argument("--quiet", action="store_true", help="no progress on stderr")
-    q.add_argument("--json", action="store_true")
+    q.add_argument("--quiet", action="store_true",
+                   help=f"no progress on stderr (else a line per new best plan and one every {HEARTBEAT_S:g} s)")
+    q.add_argument("--json", action="store_true", help="print one JSON document instead of text")
     q.set_defaults(func=cmd_solve)
-
-
-def _progress(enabled: bool):
-    if not enabled:
-        return None
-
-    live = sys.stderr.isatty()
-
-    def report(p) -> None:
-        line = f"[{p.elapsed_s:7.1f} s] iteration {p.iteration:7d}  best {p.best_s:12.3f} s"
-        print(("\r" + line) if live else line, end="" if live else "\n", file=sys.stderr)
-
-    return report
 
 
 def _with_bound(problem, result, time_limit_s: float):
@@ -76,6 +73,28 @@ def _with_bound(problem, result, time_limit_s: float):
 def _num(x):
     """JSON-safe number: None for NaN and infinities."""
     return None if x is None or (isinstance(x, float) and not math.isfinite(x)) else x
+
+
+def _limits(args, problem):
+    """The stopping criterion of ``--time-limit`` and ``--iterations`` (whichever comes first)."""
+    if args.iterations is not None:
+        if args.iterations < 1:
+            raise InputError(f"--iterations must be at least 1, got {args.iterations}")
+        if args.method != "heuristic" or problem.kind not in ("tsp", "fstsp", "mfstsp"):
+            raise InputError("--iterations applies to the heuristic on a truck with carried drones; "
+                             f"for --method {args.method} on {problem.kind} problems give --time-limit")
+    time_limit_s = _time_limit_s(args)
+    limits = [MaxRuntime(time_limit_s)] if time_limit_s is not None else []
+    if args.iterations is not None:
+        limits.append(MaxIterations(args.iterations))
+    return MultipleCriteria(limits)
+
+
+def _time_limit_s(args) -> float | None:
+    """``--time-limit``; without it the default, or none when ``--iterations`` bounds the run."""
+    if args.time_limit is not None:
+        return args.time_limit
+    return None if args.iterations is not None else DEFAULT_TIME_LIMIT_S
 
 
 def cmd_solve(args):
@@ -106,11 +125,15 @@ def _solve_and_write(args, problem, interrupt: Interrupt):
 
     After an interrupt the status is ``interrupted`` and no lower bound is computed.
     """
-    stop = MaxRuntime(args.time_limit) | interrupt
-    progress = _progress(not args.quiet)
-    result = solve(problem, stop=stop, method=args.method, seed=args.seed, progress=progress)
-    if progress and sys.stderr.isatty():
-        print(file=sys.stderr)
+    limits = _limits(args, problem)
+    watch = Watch()
+    stop = limits | interrupt | watch
+    if args.quiet:
+        result = solve(problem, stop=stop, method=args.method, seed=args.seed)
+    else:
+        waiting = "building the first plan" if args.method == "heuristic" and problem.has_truck else "searching"
+        with Heartbeat(watch, waiting=waiting) as heartbeat:
+            result = solve(problem, stop=stop, method=args.method, seed=args.seed, progress=heartbeat.improved)
     interrupted = interrupt.is_set
     if args.bound is not None and not interrupted:
         result = _with_bound(problem, result, args.bound)
@@ -164,7 +187,7 @@ def _solve_and_write(args, problem, interrupt: Interrupt):
         vehicle = int(name) if name.isdigit() else 101
         write_mfstsp(args.write_mfstsp_solution, problem, solution, ev, vehicle_file=vehicle,
                        problem_type="mFSTSP IP" if args.method == "exact" else "mFSTSP Heuristic",
-                       cutoff_s=args.time_limit)
+                       cutoff_s=_time_limit_s(args) or 0.0)
         doc["mfstsp_solution"] = args.write_mfstsp_solution
     if args.plot:
         from truckdrone.routing.plotting import plot_solution

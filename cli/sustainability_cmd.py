@@ -39,9 +39,12 @@ def add_parser(sub) -> None:
 
     q = ssub.add_parser("per-delivery", help="vehicle-phase CO2e per delivery (Tables 8-9)")
     q.add_argument("--vehicle", default="all", help="md4-3000, e-tricycle, diesel-van or all (default)")
-    q.add_argument("--deliveries-per-day", type=float, default=None)
-    q.add_argument("--days-per-year", type=float, default=None)
-    q.add_argument("--life-years", type=float, default=None)
+    q.add_argument("--deliveries-per-day", type=float, default=None,
+                   help="deliveries per day (default: the vehicle's Table 9 value; needs one --vehicle)")
+    q.add_argument("--days-per-year", type=float, default=None,
+                   help="working days per year (default: the vehicle's Table 9 value; needs one --vehicle)")
+    q.add_argument("--life-years", type=float, default=None,
+                   help="vehicle life [years] (default: the vehicle's Table 9 value; needs one --vehicle)")
     q.add_argument("--batteries", type=int, default=4, help="UAV batteries over its life n_b (default 4)")
     q.add_argument("--battery-kg-co2e-per-kwh", type=float, default=140.0, help="e_b (default 140)")
     q.add_argument("--frame-kg-co2e-per-kg", type=float, default=9.3, help="e_t (default 9.3)")
