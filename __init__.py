@@ -26,6 +26,7 @@ from truckdrone.energy import get_model, model_names, preset, preset_names
 from truckdrone.energy.errors import FormatError, InputError, SolutionError, SpecError, TruckdroneError
 from truckdrone.instances import read_problem, read_solution, write_solution
 from truckdrone.routing.evaluate import evaluate
+from truckdrone.routing.html_report import report
 from truckdrone.routing.model import Model
 from truckdrone.routing.problem import DroneType, Problem, Rules, Uav
 from truckdrone.routing.result import Result
@@ -41,5 +42,5 @@ except PackageNotFoundError:  # a source tree that was never installed
 __all__ = [
     "DroneType", "Evaluation", "FormatError", "InputError", "MaxIterations", "MaxRuntime", "Model", "NoImprovement",
     "Problem", "Result", "Rules", "Solution", "SolutionError", "Sortie", "SpecError", "Trip", "TruckdroneError", "Uav",
-    "__version__", "evaluate", "get_model", "model_names", "preset", "preset_names", "read_problem", "read_solution", "solve", "write_solution",
+    "__version__", "evaluate", "get_model", "model_names", "preset", "preset_names", "read_problem", "read_solution", "report", "solve", "write_solution",
 ]
