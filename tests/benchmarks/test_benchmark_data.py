@@ -125,7 +125,7 @@ QUICK = {
                      "--uavs", "1"],
     "mfstsp-archive": ["--time-limit", "0.1", "--uavs", "1", "--workers", "1"],
     "exact": ["--time-limit", "1"],
-    "multitrip": ["--time-limit", "1"],
+    "multitrip": ["--time-limit", "2"],
     "report-render": ["--customers", "8", "--time-limit", "1", "--repeats", "1"],
 }
 """Options of the --quick runs below: short searches (the sample, not the limits, is under test)."""
@@ -139,8 +139,12 @@ def test_every_benchmark_has_a_quick_case():
 
 
 @pytest.mark.parametrize("name", [pytest.param(n, marks=pytest.mark.slow) if n in SLOW else n for n in QUICK])
-def test_quick_runs_with_an_empty_data_folder(name, empty_data, tmp_path, capsys):
+def test_quick_runs_with_an_empty_data_folder(name, empty_data, tmp_path, capsys, monkeypatch):
     out = tmp_path / "out"
+    if name == "multitrip":
+        # The exact solver takes about 3 s to find any plan of Set_A1_Cust_20_1, more than the short limit
+        # here, and a case without a plan fails the benchmark's validation: keep the 10-customer file only.
+        monkeypatch.setattr(multitrip, "CHENG", multitrip.CHENG[:1])
     args = [name, "--quick", *QUICK[name]] + ([] if name == "energy-checks" else ["--out", str(out)])
     if name in NO_PEER_DATA:
         args += ["--data", str(empty_data)]
