@@ -1,6 +1,6 @@
 """Speed and accuracy of the SoC-aware battery, and the Baek et al. (2018) reproduction by pack variant.
 
-Run ``python -m benchmarks.battery_speed [--quick]``.  Prints, in order:
+Run ``python -m truckdrone.benchmarks.battery_speed [--quick]``.  Prints, in order:
 
 1. calls/s of the fast integrator (one task profile per call, and batched),
    of the dt = 1 s reference, and of the table look-up;

@@ -20,7 +20,7 @@ the paper quotes (:mod:`benchmarks.zhang_quotes`).
 Models that cannot describe a drone are listed with the reason (e.g.
 ``mfstsp-linear`` is defined only for Murray & Raj's cruise speeds; the limit
 models have no power curve).  Run ``truckdrone benchmark energy-atlas`` or
-``python -m benchmarks.energy_atlas``.
+``python -m truckdrone.benchmarks.energy_atlas``.
 """
 
 from __future__ import annotations

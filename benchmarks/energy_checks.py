@@ -8,7 +8,7 @@ of take-off, cruise and landing, twelve segments.  The batch of sorties is one
 ``model.is_feasible(profile, battery)`` and ``model.max_duration_s(profile,
 battery)`` on it, directly and through :class:`energy.cache.CachedModel`.
 
-Run ``python -m benchmarks.energy_checks [--quick]``; it prints checks per
+Run ``python -m truckdrone.benchmarks.energy_checks [--quick]``; it prints checks per
 CPU-second (numpy uses one core here).  :func:`run` returns the figures.
 """
 

@@ -25,7 +25,7 @@ drone) changed and the edit distance between the two truck tours.  The
 report ``model_routes.md`` has the feasibility matrix and the summary; the
 PNGs plot them.
 
-Run ``truckdrone benchmark model-routes`` or ``python -m benchmarks.model_routes``.
+Run ``truckdrone benchmark model-routes`` or ``python -m truckdrone.benchmarks.model_routes``.
 """
 
 from __future__ import annotations

@@ -16,7 +16,7 @@ case per table:
 
 Outputs: ``sustainability.csv`` and ``sustainability.md``.  Where the paper
 cannot be reproduced from its inputs, ``docs/sustainability.md`` explains it.
-Run ``truckdrone benchmark sustainability`` or ``python -m benchmarks.sustainability``.
+Run ``truckdrone benchmark sustainability`` or ``python -m truckdrone.benchmarks.sustainability``.
 """
 
 from __future__ import annotations
