@@ -1,0 +1,155 @@
+"""The giant-tour split (routing.fstsp.split) and the giant-tour search (routing.fstsp.tspd_search)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from tests.conftest import shared_path
+from truckdrone.energy.errors import InputError
+from truckdrone.instances.agatz import AgatzInstance, read_problem, read_solution, to_problem
+from truckdrone.routing.evaluate import evaluate, required_operations
+from truckdrone.routing.fstsp.split import Splitter, giant_tour, split_applies
+from truckdrone.routing.fstsp.tspd_search import solve_tspd
+from truckdrone.routing.problem import Rules
+from truckdrone.routing.solution import Solution, Sortie
+from truckdrone.routing.stop import MaxIterations, MaxRuntime
+
+
+def _problem(rng, m, alpha=2.0, max_fly=math.inf, no_visit=(), handling=(0.0, 0.0, 0.0, 0.0), rules=None):
+    """A random Euclidean TSP-D problem with m customers and optional handling and service times [s]."""
+    xy = rng.uniform(0, 100, size=(m + 1, 2))
+    inst = AgatzInstance("random", 1.0, 1.0 / alpha, xy, tuple(f"n{i}" for i in range(m + 1)), max_fly, tuple(no_visit))
+    p = to_problem(inst)
+    s_l, s_r, s_drone, s_truck = handling
+    if any(handling):
+        dtype = replace(p.uavs[0].type, launch_time_s=s_l, recovery_time_s=s_r, service_time_s=s_drone)
+        service = np.full(m + 2, s_truck)
+        service[[0, m + 1]] = 0.0
+        p = replace(p.with_uavs([replace(p.uavs[0], type=dtype)]), truck_service_s=service)
+    return p.with_rules(rules) if rules is not None else p
+
+
+def _plan(problem, tour, ops):
+    """The plan of a giant tour cut into drone operations ``ops`` (positions), with the canonical orders."""
+    drone_pos = {j for _, j, _ in ops}
+    route = tuple(int(tour[p]) for p in range(len(tour)) if p not in drone_pos)
+    sorties = tuple(Sortie(1, int(tour[i]), (int(tour[j]),), int(tour[k])) for i, j, k in ops)
+    plain = Solution(route, sorties)
+    return Solution(route, sorties, operation_order=required_operations(problem, plain))
+
+
+def _all_partitions(last):
+    """Every cut of positions 0..last into truck legs and drone operations (i, j, k)."""
+    def rec(p):
+        if p == last:
+            yield ()
+            return
+        yield from rec(p + 1)
+        for k in range(p + 2, last + 1):
+            for j in range(p + 1, k):
+                for rest in rec(k):
+                    yield ((p, j, k),) + rest
+    return rec(0)
+
+
+CASES = [
+    dict(alpha=2.0),
+    dict(alpha=1.0),
+    dict(alpha=3.0, max_fly=70.0, no_visit=(2,)),
+    dict(alpha=2.0, handling=(3.0, 5.0, 7.0, 4.0), rules=Rules()),
+    dict(alpha=2.0, handling=(3.0, 5.0, 0.0, 2.0), rules=Rules(drone_departs_at="launch_start",
+                                                               depot_launch_time_s=0.0)),
+]
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_split_equals_brute_force_over_all_partitions(case):
+    rng = np.random.default_rng(7)
+    for trial in range(3):
+        p = _problem(rng, 5, **case)
+        tour = np.concatenate([[0], rng.permutation(np.arange(1, 6)), [6]])
+        res = Splitter(p).split(tour)
+        best = math.inf
+        for ops in _all_partitions(len(tour) - 1):
+            ev = evaluate(p, _plan(p, tour, ops))
+            if ev.feasible:
+                best = min(best, ev.makespan_s)
+        assert res.cost_s == pytest.approx(best, rel=1e-9, abs=1e-9)
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_split_cost_is_the_evaluators_makespan(case):
+    rng = np.random.default_rng(11)
+    for trial in range(4):
+        m = int(rng.integers(3, 25))
+        p = _problem(rng, m, **case)
+        sp = Splitter(p, None if trial % 2 else 3)
+        res = sp.split(np.concatenate([[0], rng.permutation(np.arange(1, m + 1)), [m + 1]]))
+        sol = sp.solution(res)
+        ev = evaluate(p, sol)
+        assert ev.feasible, ev.violations
+        assert ev.makespan_s == pytest.approx(res.cost_s, rel=1e-9)
+        free = evaluate(p, sol.without_order())   # the evaluator's own orders are never worse
+        assert free.makespan_s <= res.cost_s + 1e-6
+
+
+def test_limit_on_truck_nodes_and_incremental_pricing():
+    rng = np.random.default_rng(3)
+    p = _problem(rng, 30, alpha=3.0)
+    tour = np.concatenate([[0], rng.permutation(np.arange(1, 31)), [31]])
+    exact = Splitter(p).split(tour)
+    limited = Splitter(p, 2)
+    res = limited.split(tour)
+    assert res.cost_s >= exact.cost_s - 1e-9
+    assert all(k - i - 2 <= 2 for i, _, k in res.operations)
+    forward, backward = limited.labels(tour)
+    assert forward[-1] == pytest.approx(res.cost_s) and backward[0] == pytest.approx(res.cost_s)
+    moves = []
+    for a, b in ((3, 9), (1, 2), (20, 30)):
+        cand = tour.copy()
+        cand[a:b + 1] = cand[a:b + 1][::-1]
+        moves.append((cand, a, b))
+    priced = limited.move_costs(moves, forward, backward)
+    assert priced == pytest.approx([limited.split(c).cost_s for c, _, _ in moves], rel=1e-12)
+
+
+def test_giant_tour_of_a_plan_and_bad_input():
+    rng = np.random.default_rng(5)
+    p = _problem(rng, 8)
+    sp = Splitter(p)
+    res = sp.split(np.arange(10))
+    assert res.operations
+    again = giant_tour(sp.solution(res), p.end_depot)   # drone customers right after their launch node
+    assert sorted(again) == list(range(10)) and again[0] == 0 and again[-1] == 9
+    assert sp.split(again).cost_s <= res.cost_s + 1e-9
+    with pytest.raises(InputError, match="giant tour"):
+        sp.split([0, 1, 2, 9])
+    based_rules = p.with_rules(Rules(require_truck_at_depot=False))
+    assert "end depot" in split_applies(based_rules)
+    with pytest.raises(InputError, match="split"):
+        Splitter(based_rules)
+
+
+def test_search_reaches_the_dp_optimum_of_an_agatz_file():
+    folder = shared_path("data", "agatz_tspd", "uniform")
+    p = read_problem(folder / "uniform-2-n11.txt")
+    optimum = read_solution(folder / "solutions" / "uniform-2-n11-DP.txt").total_cost_s
+    res = solve_tspd(p, MaxRuntime(20) | MaxIterations(300), seed=1)
+    assert res.evaluation.feasible
+    assert res.objective_s == pytest.approx(optimum, rel=1e-9)
+
+
+def test_search_plan_passes_the_evaluator_under_a_range_limit():
+    rng = np.random.default_rng(2)
+    p = _problem(rng, 40, alpha=2.0, max_fly=60.0, no_visit=(1, 5, 9))
+    res = solve_tspd(p, MaxIterations(20), seed=0)
+    assert res.evaluation.feasible and res.status == "feasible"
+    assert res.objective_s == pytest.approx(evaluate(p, res.solution).makespan_s)
+    served_by_drone = {c for s in res.solution.sorties for c in s.customers}
+    assert not served_by_drone & {1, 5, 9}
+    assert all(p.uavs[0].type.distance_m[s.launch, s.customers[0]] + p.uavs[0].type.distance_m[s.customers[0], s.recovery]
+               <= 60.0 + 1e-9 for s in res.solution.sorties)
