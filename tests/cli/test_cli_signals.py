@@ -1,0 +1,52 @@
+"""SIGINT / SIGTERM during ``truckdrone solve``: the best plan so far is printed and written."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import threading
+
+import pytest
+
+from truckdrone.instances.generate import generate
+from truckdrone.instances.json_format import write_problem
+
+TIMEOUT_S = 120
+
+
+def solve_and_signal(tmp_path, n_customers: int, signum: int):
+    """Start ``truckdrone solve`` on a generated problem, send ``signum`` after the first progress line."""
+    problem = write_problem(tmp_path / f"gen-{n_customers}.json", generate(n_customers, seed=1))
+    out = tmp_path / "plan.json"
+    argv = [sys.executable, "-m", "truckdrone", "solve", str(problem), "--time-limit", "600", "--out", str(out),
+            "--json"]
+    proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    timer = threading.Timer(TIMEOUT_S, proc.kill)
+    timer.start()
+    try:
+        err = []
+        for line in proc.stderr:  # a progress line: "[ 1.0 s] iteration 12  best 1234.5 s"
+            err.append(line)
+            if "best" in line:
+                proc.send_signal(signum)
+                break
+        stdout, rest = proc.communicate()
+    finally:
+        timer.cancel()
+    return proc.returncode, stdout, "".join(err) + rest, out
+
+
+@pytest.mark.parametrize("n_customers, signum, status", [(100, signal.SIGINT, 130), (12, signal.SIGTERM, 143)])
+def test_signal_writes_the_best_plan_so_far(tmp_path, n_customers, signum, status):
+    code, stdout, stderr, out = solve_and_signal(tmp_path, n_customers, signum)
+    assert code == status, stderr
+    assert "Traceback" not in stderr
+    doc = json.loads(stdout)
+    assert doc["status"] == "interrupted" and doc["feasible"] is True
+    assert doc["runtime_s"] < 600
+    written = json.loads(out.read_text())
+    assert written["format"] == "truckdrone-solution"
+    served = set(written["truck_route"]) | {c for s in written["sorties"] for c in s["customers"]}
+    assert set(range(1, n_customers + 1)) <= served
+    assert not [p for p in os.listdir(tmp_path) if p.startswith(".")]
