@@ -70,13 +70,17 @@ class Heartbeat:
                 sys.stderr.write(text + "\n")
             sys.stderr.flush()
 
+    def beat(self) -> None:
+        """One heartbeat line: elapsed time, iterations and best so far (or what the solver is doing)."""
+        elapsed = time.perf_counter() - self.started
+        if self.watch.calls == 0:
+            self._line(f"[{elapsed:7.1f} s] {self.waiting}")
+        else:
+            self._line(f"[{elapsed:7.1f} s] iteration {self.watch.calls:7d}  best {self.watch.best_s:12.3f} s")
+
     def _beat(self) -> None:
         while not self._done.wait(self.interval_s):
-            elapsed = time.perf_counter() - self.started
-            if self.watch.calls == 0:
-                self._line(f"[{elapsed:7.1f} s] {self.waiting}")
-            else:
-                self._line(f"[{elapsed:7.1f} s] iteration {self.watch.calls:7d}  best {self.watch.best_s:12.3f} s")
+            self.beat()
 
     def improved(self, p) -> None:
         """Progress callback of :func:`truckdrone.routing.solve`: one line per new best plan."""
