@@ -5,7 +5,9 @@ from __future__ import annotations
 import math
 
 from truckdrone.cli.loading import FORMATS, load_problem
+from truckdrone.cli.output import add_no_clobber, check_outputs
 from truckdrone.energy.errors import InputError
+from truckdrone.instances.atomic import open_output
 from truckdrone.routing.solve import solve
 from truckdrone.routing.stop import MaxRuntime
 
@@ -29,6 +31,7 @@ def add_parser(sub) -> None:
     q.add_argument("--time-limit", type=float, default=10.0, help="wall time limit of each plan [s]")
     q.add_argument("--seed", type=int, default=0)
     q.add_argument("--html", default=None, metavar="FILE", help="write the comparison as one self-contained HTML file")
+    add_no_clobber(q)
     q.add_argument("--json", action="store_true")
     q.set_defaults(func=cmd_compare)
 
@@ -50,6 +53,7 @@ def cmd_compare(args):
     models = _models(args.energy)
     if not args.time_limit > 0:
         raise InputError(f"--time-limit must be positive, got {args.time_limit}")
+    check_outputs({"--html": args.html})
     problems = {m: load_problem(args.problem, args.format, args.vehicles, args.drones, m, args.endurance_min,
                                 args.rules, drones_only=args.problem_kind == "multitrip") for m in models}
     results = {m: solve(p, stop=MaxRuntime(args.time_limit), method=args.method, seed=args.seed)
@@ -59,7 +63,8 @@ def cmd_compare(args):
     comparison = compare(problems, results)
     name = problems[models[0]].name
     if args.html:
-        write_html(args.html, comparison, title=f"{name}: {', '.join(models)}")
+        with open_output(args.html) as fh:
+            write_html(fh, comparison, title=f"{name}: {', '.join(models)}")
     rows = [{k: _num(v.item() if hasattr(v, "item") else v) for k, v in row.items()}
             for row in comparison.frame.to_dict(orient="records")]
     if args.json:
