@@ -12,7 +12,10 @@ browser's own start-up is not counted.  The CPU time of the page's renderer
 process is reported beside it (``Performance.getMetrics``' ``ProcessTime``):
 on a shared machine the wall time grows with the load, the CPU time much less.
 
-Writes ``report_render.html``, ``report_render.csv`` (one row per opening) and
+Each opening of the report is paired with one of the same page without its
+figures (``report_render_plotly_only.html``: the inlined plotly script alone), to
+tell the library's own start-up from the drawing of the plan.  Writes
+``report_render.html``, ``report_render.csv`` (one row per opening) and
 ``report_render.md``.  ``--quick``: 20 customers, a 2 s plan, 2 openings.  Where
 no browser exists the report is still written and the run says so on stderr.
 """
@@ -64,21 +67,31 @@ def run(out_dir, quick: bool = False, workers: int = 1, executor: str = "local",
         print("note: no Chromium found (install chromium or set TRUCKDRONE_CHROMIUM): the report is written, "
               "its render time is not measured", file=sys.stderr)
         return summary
+    text = page.read_text(encoding="utf-8")
+    baseline = out / "report_render_plotly_only.html"
+    baseline.write_text(text[: text.index("</head>")] + "</head><body></body></html>\n", encoding="utf-8")
     rows = []
     for k in range(repeats):
-        with Chromium(browser) as b:
-            load = b.open(page)
-            if load.errors:
-                raise InputError(f"report-render: the page raised JavaScript errors: {load.errors[0]}")
-            svg = b.evaluate("document.querySelectorAll('svg.main-svg path').length")
-            cpu_s = b.metrics()["ProcessTime"]
-        rows.append({"opening": k + 1, "render_ms": round(load.render_ms, 1), "renderer_cpu_ms": round(1000 * cpu_s, 1),
-                     "svg_paths": svg, "load_average_1min": round(os.getloadavg()[0], 2)})
-    frame = pd.DataFrame(rows)
-    frame.to_csv(out / "report_render.csv", index=False)
+        for name, path in (("report", page), ("plotly only", baseline)):
+            with Chromium(browser) as b:
+                load = b.open(path)
+                if load.errors:
+                    raise InputError(f"report-render: {path} raised JavaScript errors: {load.errors[0]}")
+                svg = b.evaluate("document.querySelectorAll('svg.main-svg path').length")
+                cpu_s = b.metrics()["ProcessTime"]
+            rows.append({"page": name, "opening": k + 1, "render_ms": round(load.render_ms, 1),
+                         "renderer_cpu_ms": round(1000 * cpu_s, 1), "svg_paths": svg,
+                         "load_average_1min": round(os.getloadavg()[0], 2)})
+    both = pd.DataFrame(rows)
+    both.to_csv(out / "report_render.csv", index=False)
+    frame = both[both.page == "report"]
+    alone = both[both.page == "plotly only"]
     median = float(statistics.median(frame.render_ms))
     cpu = float(statistics.median(frame.renderer_cpu_ms))
+    base_ms = float(statistics.median(alone.render_ms))
+    base_cpu = float(statistics.median(alone.renderer_cpu_ms))
     summary.update({"render_ms": list(frame.render_ms), "median_render_ms": median, "median_renderer_cpu_ms": cpu,
+                    "plotly_only_median_render_ms": base_ms, "plotly_only_median_renderer_cpu_ms": base_cpu,
                     "csv": str(out / "report_render.csv")})
     md = out / "report_render.md"
     md.write_text(f"# Report render time\n\n{customers} customers, {drones} drones, {summary['sorties']} sorties; "
@@ -87,11 +100,13 @@ def run(out_dir, quick: bool = False, workers: int = 1, executor: str = "local",
                   f"{repeats} openings, each in a new browser: median **{median:.0f} ms** "
                   f"(min {frame.render_ms.min():.0f} ms, max {frame.render_ms.max():.0f} ms; "
                   f"1-minute load average {frame.load_average_1min.iloc[-1]:.1f} on {os.cpu_count()} cores); "
-                  f"CPU time of the page's renderer process: median {cpu:.0f} ms.\n\n"
-                  + "| opening | render [ms] | renderer CPU [ms] | SVG paths | load average |\n|---|---|---|---|---|\n"
-                  + "".join(f"| {r.opening} | {r.render_ms:.0f} | {r.renderer_cpu_ms:.0f} | {r.svg_paths} | "
+                  f"CPU time of the page's renderer process: median {cpu:.0f} ms.  The same page without its "
+                  f"figures (the inlined plotly script alone): median {base_ms:.0f} ms, CPU {base_cpu:.0f} ms.\n\n"
+                  + "| page | opening | render [ms] | renderer CPU [ms] | SVG paths | load average |\n"
+                  + "|---|---|---|---|---|---|\n"
+                  + "".join(f"| {r.page} | {r.opening} | {r.render_ms:.0f} | {r.renderer_cpu_ms:.0f} | {r.svg_paths} | "
                             f"{r.load_average_1min:.1f} |\n"
-                            for r in frame.itertuples()), encoding="utf-8")
+                            for r in both.itertuples()), encoding="utf-8")
     summary["report"] = str(md)
     return summary
 

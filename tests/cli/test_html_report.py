@@ -25,6 +25,7 @@ from truckdrone.cli.loading import load_problem  # noqa: E402
 from truckdrone.cli.main import main  # noqa: E402
 from truckdrone.instances import read_solution  # noqa: E402
 from truckdrone.routing.html_report import report  # noqa: E402
+from truckdrone.routing.solution import Solution, Sortie, Trip  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
 SMALL = ROOT / "instances" / "examples" / "small-8.json"
@@ -164,8 +165,6 @@ def test_compare_of_three_models(tmp_path, capsys, browser, artifacts):
 
 def read_solution_from(plan: dict):
     """The plan of ``compare --json`` as a Solution."""
-    from truckdrone.routing.solution import Solution, Sortie, Trip
-
     return Solution(tuple(plan["truck_route"]),
                     tuple(Sortie(s["drone"], s["launch"], tuple(s["customers"]), s["recovery"]) for s in plan["sorties"]),
                     trips=tuple(Trip(t["drone"], tuple(t["customers"]), t["start_s"]) for t in plan["trips"]))
