@@ -23,6 +23,7 @@ from truckdrone.routing.fstsp.data import Data
 from truckdrone.routing.fstsp.destroy import remove_feasible
 from truckdrone.routing.fstsp.insertion import Inserter
 from truckdrone.routing.fstsp.plan import Plan
+from truckdrone.routing.fstsp.sortie_moves import shift_meetings, split_insert
 from truckdrone.routing.fstsp.timing import Timing
 from truckdrone.routing.fstsp.tsp import truck_tour
 
@@ -158,7 +159,12 @@ def switch_and_retour(data: Data, inserter: Inserter, plan: Plan, timing: Timing
     taken out too); an OR-Tools tour through the new set of truck stops is
     tried in both directions (the same length when travel times are
     symmetric, not the same waits), the sorties are kept where they fit
-    (:func:`rebuild`) and the customers off the truck are inserted again.
+    (:func:`rebuild`; in the reverse direction also the whole plan
+    driven backwards, :func:`mirror`), the
+    customers off the truck are inserted again (at their best timed place,
+    or splitting the stretch of a busy drone's sortie,
+    :func:`routing.fstsp.sortie_moves.split_insert`) and the drones' meeting
+    stops shifted (:func:`routing.fstsp.sortie_moves.shift_meetings`).
     Switching one customer changes the best tour, and the best tour decides
     where the sorties fit, so neither a re-insertion nor a tour move alone
     finds such a plan.  A switch that shortens the makespan is kept and the
@@ -175,12 +181,45 @@ def switch_and_retour(data: Data, inserter: Inserter, plan: Plan, timing: Timing
         partial, removed, _ = remove_feasible(data, plan, [j])
         stops = partial.route[1:-1] + ([j] if on_drone else [])
         route = truck_tour(data.tau, stops, 0, data.c1, time_limit_s, solution_limit)
-        for r in (route, [route[0], *route[-2:0:-1], route[-1]]):
-            new, t = rebuild(data, inserter, partial, r)
+        ahead = rebuild(data, inserter, partial, route)
+        back = rebuild(data, inserter, partial, [0, *route[-2:0:-1], data.c1])
+        for new, t in (ahead, back, mirror(data, inserter, ahead[0])):
             for x in removed:
-                if x not in r:
-                    new, t = inserter.insert(new, t, x)
+                if x not in route:
+                    greedy = inserter.insert(new, t, x)
+                    split = split_insert(data, new, t, x)
+                    new, t = greedy if split is None or greedy[1].makespan <= split[1].makespan else split
+            new, t = shift_meetings(data, new, t)
             if t.feasible and t.makespan < timing.makespan - EPS:
                 plan, timing = new, t
                 break
     return plan, timing
+
+
+def mirror(data: Data, inserter: Inserter, plan: Plan) -> tuple[Plan, Timing]:
+    """The plan driven backwards: the truck stops in reverse order, each sortie (v, i, j, k) flown as (v, k, j, i).
+
+    The depots swap roles (a sortie launched at the start depot is recovered
+    at the end depot and the other way round).  With symmetric travel times
+    the truck drives as far and the drones fly as far, but the waits fall
+    elsewhere: launches and recoveries swap stops.  Mirrored sorties that
+    are not allowed, or that break their endurance, are dropped and their
+    customers inserted again.
+    """
+    c1 = data.c1
+
+    def back(n: int) -> int:
+        return c1 if n == 0 else (0 if n == c1 else n)
+
+    route = [0, *plan.route[-2:0:-1], c1]
+    sorties, dropped = [], []
+    for v, i, j, k in plan.sorties:
+        s = (v, back(k), j, back(i))
+        if data.drone(v).candidate[s[1], s[2], s[3]]:
+            sorties.append(s)
+        else:
+            dropped.append(j)
+    new, late, timing = remove_feasible(data, Plan(route, sorties), [])
+    for j in dropped + late:
+        new, timing = inserter.insert(new, timing, j)
+    return new, timing

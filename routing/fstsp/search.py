@@ -24,7 +24,7 @@ from truckdrone.routing.fstsp.construct import reroute
 from truckdrone.routing.fstsp.data import Data
 from truckdrone.routing.fstsp.insertion import Inserter
 from truckdrone.routing.fstsp.plan import Plan
-from truckdrone.routing.fstsp.route_moves import improve_route, switch_and_retour
+from truckdrone.routing.fstsp.route_moves import improve_route, mirror, switch_and_retour
 from truckdrone.routing.fstsp.sortie_moves import shift_meetings
 from truckdrone.routing.fstsp.timing import Timing
 from truckdrone.routing.stop import StoppingCriterion
@@ -76,7 +76,9 @@ class SearchParameters:
         Improve each new best plan's truck tour by 2-opt and or-opt moves that
         keep its sorties (:func:`routing.fstsp.route_moves.improve_route`), then
         its drones' meeting stops between consecutive sorties
-        (:func:`routing.fstsp.sortie_moves.shift_meetings`).
+        (:func:`routing.fstsp.sortie_moves.shift_meetings`); the plan driven
+        backwards (:func:`routing.fstsp.route_moves.mirror`, meeting stops
+        shifted) replaces it when shorter.
     relaxation_time_s : float
         If positive, the second half of the run starts from the truck stops of
         the truck-work relaxation (:func:`routing.fstsp.construct.relaxed_plan`,
@@ -170,6 +172,9 @@ def alns(data: Data, plan: Plan, timing: Timing, stop: StoppingCriterion, rng: r
             if params.polish_best:
                 partial, t = improve_route(data, inserter, partial, t)
                 partial, t = shift_meetings(data, partial, t)
+                back, t_back = shift_meetings(data, *mirror(data, inserter, partial))
+                if t_back.feasible and t_back.makespan < t.makespan - 1e-6:
+                    partial, t = back, t_back
             _new_best(state, partial, t, started, progress)
             current, cur_t = partial, t
             score = 3.0

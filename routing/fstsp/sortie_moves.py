@@ -60,3 +60,44 @@ def shift_meetings(data: Data, plan: Plan, timing: Timing) -> tuple[Plan, Timing
                 break
         else:
             return plan, timing
+
+
+def split_insert(data: Data, plan: Plan, timing: Timing, j: int) -> tuple[Plan, Timing] | None:
+    """Customer ``j`` on a drone that is busy: one of its sorties gives up the head or the tail of its stretch.
+
+    A sortie (v, i, j0, k) and a stop q strictly between i and k become
+    (v, i, j0, q), (v, q, j, m) with m at or after k, or (v, m, j, q),
+    (v, q, j0, k) with m at or before i (m within the stretch where drone v
+    is free otherwise): the drone meets the truck at q in between.  The
+    insertion of :class:`routing.fstsp.insertion.Inserter` only offers a
+    drone where it is free over the whole stretch, so a drone kept busy by
+    one long sortie never gets a second customer there.  Every allowed split
+    is timed exactly; returns the best plan and its timing, or None if none
+    is feasible.
+    """
+    pos = {n: p for p, n in enumerate(plan.route)}
+    route = plan.route
+    best = None
+    for a in plan.sorties:
+        v, i, j0, k = a
+        dd = data.drone(v)
+        others = [s for s in plan.sorties if s != a]
+        mine = [s for s in others if s[0] == v]
+        free_from = max([pos[s[3]] for s in mine if pos[s[3]] <= pos[i]], default=0)
+        free_to = min([pos[s[1]] for s in mine if pos[s[1]] >= pos[k]], default=len(route) - 1)
+        for q in range(pos[i] + 1, pos[k]):
+            node = route[q]
+            pairs = []
+            if dd.candidate[i, j0, node]:
+                pairs += [((v, i, j0, node), (v, node, j, route[m])) for m in range(pos[k], free_to + 1)]
+            if dd.candidate[node, j0, k]:
+                pairs += [((v, route[m], j, node), (v, node, j0, k)) for m in range(free_from, pos[i] + 1)]
+            for pair in pairs:
+                if not all(dd.candidate[s[1], s[2], s[3]] for s in pair):
+                    continue
+                sorties = others + list(pair)
+                first = min(pos[pair[0][1]], pos[i])
+                t = compute(data, route, sorties, base=timing, start=first, max_rounds=MAX_ROUNDS)
+                if t.feasible and (best is None or t.makespan < best[1].makespan - EPS):
+                    best = (Plan(route, sorties), t)
+    return best

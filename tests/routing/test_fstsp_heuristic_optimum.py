@@ -4,9 +4,10 @@ The optimum of each problem is proved here by :func:`routing.fstsp.exact.solve_e
 the heuristic runs for a fixed number of iterations (:class:`routing.stop.MaxIterations`)
 with seed 0, so that its result does not depend on the machine's speed.  Also
 tested: the pieces of the search that the Murray & Chu instances showed to
-be needed (sortie options with long waits where the rules do not charge
-waiting, shifting a drone's meeting stop, switching a customer between truck
-and drone with a new tour).
+be needed: sortie options with long waits where the rules do not charge
+waiting, shifting a drone's meeting stop, the plan driven backwards, a busy
+drone's sortie split for a second customer, and switching a customer between
+truck and drone with a new tour.
 """
 
 from __future__ import annotations
@@ -25,8 +26,8 @@ from truckdrone.routing.fstsp.data import Data
 from truckdrone.routing.fstsp.exact import solve_exact
 from truckdrone.routing.fstsp.insertion import Inserter
 from truckdrone.routing.fstsp.plan import Plan
-from truckdrone.routing.fstsp.route_moves import switch_and_retour
-from truckdrone.routing.fstsp.sortie_moves import meeting_moves, shift_meetings
+from truckdrone.routing.fstsp.route_moves import mirror, switch_and_retour
+from truckdrone.routing.fstsp.sortie_moves import meeting_moves, shift_meetings, split_insert
 from truckdrone.routing.fstsp.timing import compute
 from truckdrone.routing.problem import Rules
 from truckdrone.routing.stop import MaxIterations
@@ -142,4 +143,37 @@ def test_switch_and_retour_takes_a_customer_off_the_truck_with_a_new_tour():
     assert 9 not in new.route
     assert t.makespan < timing.makespan - 1.0
     check = evaluate(problem, new.to_solution())
+    assert check.feasible and check.makespan_s == pytest.approx(t.makespan, abs=TOL_S)
+
+
+def test_mirror_drives_the_plan_backwards():
+    """On Murray & Chu's 37v5 (mc, 40 min) the backward plan is the optimum 44.835347 min."""
+    folder = shared_path("data", "murray_chu_fstsp", "20140810T123437v5")
+    problem = murray_chu.read_problem(folder, 40, "mc")
+    data = Data(problem)
+    inserter = Inserter(data)
+    plan = Plan([0, 10, 9, 2, 4, 8, 6, 5, 7, 11], [(1, 0, 3, 4), (1, 4, 1, 11)])
+    timing = compute(data, plan.route, plan.sorties)
+    back, t = mirror(data, inserter, plan)
+    assert back.route == [0, 7, 5, 6, 8, 4, 2, 9, 10, 11]
+    assert sorted(back.sorties) == [(1, 0, 1, 4), (1, 4, 3, 11)]
+    assert t.makespan == pytest.approx(60 * 44.835347, abs=0.01) and t.makespan < timing.makespan - 1.0
+    again, t_again = mirror(data, inserter, back)
+    assert again.key() == plan.key() and t_again.makespan == pytest.approx(timing.makespan, abs=TOL_S)
+
+
+def test_split_insert_gives_a_busy_drone_a_second_customer():
+    """On Murray & Chu's 37v7 (mc, 40 min): customer 1 after 3 on the one drone, meeting at 7, is the optimum."""
+    folder = shared_path("data", "murray_chu_fstsp", "20140810T123437v7")
+    problem = murray_chu.read_problem(folder, 40, "mc")
+    data = Data(problem)
+    inserter = Inserter(data)
+    plan = Plan([0, 9, 2, 4, 8, 6, 5, 7, 10, 11], [(1, 0, 3, 10)])
+    timing = compute(data, plan.route, plan.sorties)
+    greedy, t_greedy = inserter.insert(plan, timing, 1)
+    assert 1 in greedy.route          # the drone is busy from 0 to 10: the best timed place is on the truck
+    split, t = split_insert(data, plan, timing, 1)
+    assert sorted(split.sorties) == [(1, 0, 3, 7), (1, 7, 1, 11)]
+    assert t.makespan == pytest.approx(60 * 46.620594, abs=0.01) and t.makespan < t_greedy.makespan - 1.0
+    check = evaluate(problem, split.to_solution())
     assert check.feasible and check.makespan_s == pytest.approx(t.makespan, abs=TOL_S)
