@@ -27,6 +27,7 @@ BENCHMARKS = {
     "multitrip-cheng": "truckdrone.benchmarks.multitrip_cheng",
     "sustainability": "truckdrone.benchmarks.sustainability",
     "energy-checks": "truckdrone.benchmarks.energy_checks",
+    "tspd-agatz": "truckdrone.benchmarks.tspd_agatz",
     "report-render": "truckdrone.benchmarks.report_render",
 }
 """Benchmark name → module."""

@@ -8,6 +8,8 @@ based drones only      multi-trip local search                     trip enumerat
 truck + based drones   partition search (:mod:`~.pdstsp`)           joint CP-SAT (truck without carried drones)
 =====================  ==========================================  ===============================================
 
+With one carried drone and no launch, recovery or service times at the truck (the TSP-D), the
+heuristic is the giant-tour search :func:`truckdrone.routing.fstsp.tspd_search.solve_tspd`.
 Every returned plan is re-checked by :func:`truckdrone.routing.evaluate.evaluate`.
 """
 
@@ -20,6 +22,8 @@ from truckdrone.routing import pdstsp
 from truckdrone.routing.evaluate import evaluate
 from truckdrone.routing.fstsp import solve as solve_truck
 from truckdrone.routing.fstsp.exact import solve_exact as solve_truck_exact
+from truckdrone.routing.fstsp.split import split_applies
+from truckdrone.routing.fstsp.tspd_search import solve_tspd
 from truckdrone.routing.multitrip import solve as solve_trips
 from truckdrone.routing.problem import Problem
 from truckdrone.routing.result import Result
@@ -77,7 +81,23 @@ def solve(problem: Problem, stop: StoppingCriterion | None = None, method: str =
         return pdstsp.solve_heuristic(problem, stop, seed)
     if method == "exact":
         return solve_truck_exact(problem, time_limit_s=clock, warm_start=initial, seed=seed, stop=stop)
+    if giant_tour_fits(problem):
+        return solve_tspd(problem, stop=stop, seed=seed, initial=initial, progress=progress)
     return solve_truck(problem, stop=stop, seed=seed, initial=initial, progress=progress)
+
+
+def giant_tour_fits(problem: Problem) -> bool:
+    """Whether the heuristic is the giant-tour search (:mod:`~.fstsp.tspd_search`) rather than the ALNS.
+
+    It is for one carried drone without launch, recovery or service times at
+    the truck (the TSP-D of Agatz et al.), where the exact split of a tour
+    times every operation as the evaluator does.
+    """
+    if problem.kind != "fstsp" or split_applies(problem) is not None:
+        return False
+    dtype = problem.carried[0].type
+    handling = dtype.launch_time_s + dtype.recovery_time_s + (problem.rules.depot_launch_time_s or 0.0)
+    return handling == 0 and not problem.truck_service_s.any()
 
 
 def _solve_based(problem: Problem, method: str, time_limit_s: float, seed: int) -> Result:

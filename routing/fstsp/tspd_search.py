@@ -30,6 +30,7 @@ import time
 import numpy as np
 
 from truckdrone.routing.evaluate import evaluate
+from truckdrone.routing.fstsp.search import Progress
 from truckdrone.routing.fstsp.split import Splitter, giant_tour
 from truckdrone.routing.fstsp.tsp import truck_tour
 from truckdrone.routing.problem import Problem
@@ -43,10 +44,10 @@ NEIGHBOURS = 8
 EXACT_BELOW = 20
 """Up to this many customers the split has no limit on truck nodes per operation."""
 
-TRUCK_NODES = 8
+TRUCK_NODES = 6
 """Above :data:`EXACT_BELOW` customers, the most truck nodes inside one operation."""
 
-MAX_GAP = 40
+MAX_GAP = 25
 """Moves between nodes further apart than this along the tour are skipped (cost of pricing)."""
 
 
@@ -80,7 +81,7 @@ def solve_tspd(problem: Problem, stop: StoppingCriterion | None = None, seed: in
         Most truck nodes inside one operation; None no limit; the default -1
         means none up to :data:`EXACT_BELOW` customers, else :data:`TRUCK_NODES`.
     progress : callable, optional
-        Called with (elapsed [s], best makespan [s]) on each new best.
+        Called with a :class:`routing.fstsp.search.Progress` on each new best.
 
     Returns
     -------
@@ -108,7 +109,7 @@ def solve_tspd(problem: Problem, stop: StoppingCriterion | None = None, seed: in
             best_tour, best = search.tour.copy(), search.cost
             trace.append((time.perf_counter() - t0, best))
             if progress is not None:
-                progress(trace[-1][0], best)
+                progress(Progress(iterations, trace[-1][0], best, current))
         if stop(best) or m < 3:
             break
         iterations += 1
@@ -240,7 +241,7 @@ class _Search:
         t = self.tour
         m = len(t) - 2
         if self.rng.random() < 0.5 and m >= 6:
-            width = int(min(m, self.rng.integers(6, 31)))
+            width = int(min(m, self.rng.integers(4, 13)))
             a = int(self.rng.integers(1, m - width + 2))
             c1, c2 = sorted(self.rng.choice(np.arange(1, width), size=2, replace=False))
             seg = t[a:a + width]
