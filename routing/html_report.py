@@ -46,7 +46,7 @@ PHASE_COLOURS = {"take-off": "#d62728", "cruise loaded": "#1f77b4", "cruise empt
                  "hover": "#ff7f0e", "landing": "#2ca02c", "on the ground": "#c7c7c7"}
 
 ACTIVITY_COLOURS = {"travel": "#555555", "serve": "#8c564b", "launch": "#2ca02c", "recover": "#d62728",
-                    "round trip": "#bcbd22", "wait": "#e7e7e7", "fly": "#1f77b4", "service": "#9467bd",
+                    "round trip": "#bcbd22", "wait": "#c0c0c0", "fly": "#1f77b4", "service": "#9467bd",
                     "hover": "#ff7f0e"}
 """Colour of each timeline activity."""
 
@@ -470,9 +470,11 @@ def timeline_figure(problem: Problem, timeline: pd.DataFrame, makespan_s: float,
                              hovertext=hover, hoverinfo="text"))
     if math.isfinite(makespan_s):
         fig.add_vline(x=makespan_s, line=dict(color="#d62728", width=2, dash="dot"),
-                      annotation_text=f"makespan {makespan_s:.1f} s", annotation_position="top left")
-    fig.update_layout(title=title or "timeline", barmode="overlay", bargap=0.35, height=140 + 38 * len(vehicles),
-                      margin=dict(l=80, r=20, t=60, b=50), legend=dict(orientation="h", y=-0.25))
+                      annotation_text=f"makespan {makespan_s:.1f} s", annotation_position="top left",
+                      annotation_yanchor="bottom")
+    fig.update_layout(title=title or "timeline", barmode="overlay", bargap=0.35, height=190 + 38 * len(vehicles),
+                      margin=dict(l=80, r=20, t=60, b=100),
+                      legend=dict(orientation="h", yref="container", y=0.01, yanchor="bottom", x=0))
     fig.update_xaxes(title="time [s]", rangemode="tozero")
     fig.update_yaxes(categoryorder="array", categoryarray=vehicles[::-1], type="category")
     return fig
@@ -512,7 +514,7 @@ def energy_figure(flights: pd.DataFrame, phases: pd.DataFrame, axis: str, title:
     fig.update_layout(title=title or ("flight time by phase against the endurance window" if time_axis else
                                       "energy by flight phase against the usable battery"),
                       barmode="stack", height=160 + 24 * max(len(names), 1), margin=dict(l=220, r=20, t=60, b=50),
-                      legend=dict(orientation="h", y=1.02, yanchor="bottom", x=0))
+                      legend=dict(orientation="h", y=1.02, yanchor="bottom", x=0, traceorder="normal"))
     fig.update_xaxes(title=f"{'time' if time_axis else 'energy'} [{unit}]", rangemode="tozero")
     fig.update_yaxes(categoryorder="array", categoryarray=names[::-1], type="category", automargin=True)
     return fig
