@@ -31,6 +31,7 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 
 from truckdrone.benchmarks.data import add_data_argument, note, require
+from truckdrone.benchmarks.index import write_index
 from truckdrone.energy.errors import InputError
 from truckdrone.instances.atomic import open_output, write_text_atomic
 
@@ -257,12 +258,13 @@ def main(argv=None) -> int:
                     help="also compute the lower bound of routing.fstsp.bound per run, CP-SAT limited to S seconds")
     args = ap.parse_args(argv)
     try:
-        run(args.sizes, args.vehicles, args.uavs, args.time_limit, args.out, args.quick, args.data,
-            args.workers, args.seed, args.problems, args.bound)
+        runs = run(args.sizes, args.vehicles, args.uavs, args.time_limit, args.out, args.quick, args.data,
+                   args.workers, args.seed, args.problems, args.bound)
     except InputError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     print((args.out / "mfstsp_archive.md").read_text().split("## Runs")[0])
+    write_index(args.out, {"runs": len(runs), "report": str(args.out / "mfstsp_archive.md")}, ap.description)
     return 0
 
 
