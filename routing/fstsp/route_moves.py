@@ -223,3 +223,19 @@ def mirror(data: Data, inserter: Inserter, plan: Plan) -> tuple[Plan, Timing]:
     for j in dropped + late:
         new, timing = inserter.insert(new, timing, j)
     return new, timing
+
+
+def reshape_sorties(data: Data, inserter: Inserter, plan: Plan, timing: Timing) -> tuple[Plan, Timing]:
+    """The drones' meeting stops shifted, then the plan driven backwards if that is shorter.
+
+    :func:`routing.fstsp.sortie_moves.shift_meetings`, then :func:`mirror`
+    with its meeting stops shifted too.
+
+    Both cost a few hundred exact timings on a 100-customer plan, so the
+    search runs them when it stagnates rather than on every new best.
+    """
+    plan, timing = shift_meetings(data, plan, timing)
+    back, t_back = shift_meetings(data, *mirror(data, inserter, plan))
+    if t_back.feasible and t_back.makespan < timing.makespan - EPS:
+        return back, t_back
+    return plan, timing

@@ -24,8 +24,7 @@ from truckdrone.routing.fstsp.construct import reroute
 from truckdrone.routing.fstsp.data import Data
 from truckdrone.routing.fstsp.insertion import Inserter
 from truckdrone.routing.fstsp.plan import Plan
-from truckdrone.routing.fstsp.route_moves import improve_route, mirror, switch_and_retour
-from truckdrone.routing.fstsp.sortie_moves import shift_meetings
+from truckdrone.routing.fstsp.route_moves import improve_route, reshape_sorties, switch_and_retour
 from truckdrone.routing.fstsp.timing import Timing
 from truckdrone.routing.stop import StoppingCriterion
 
@@ -61,8 +60,10 @@ class SearchParameters:
         (whatever the makespan) to the best plan with a new OR-Tools tour
         through its truck customers and its drone customers re-inserted
         (:func:`routing.fstsp.construct.reroute`); after as many more, to the
-        best plan after ``switches`` random customers were each switched
-        between truck and drone with a new tour
+        best plan with its drones' meeting stops shifted and, if shorter,
+        driven backwards (:func:`routing.fstsp.route_moves.reshape_sorties`),
+        after ``switches`` random customers were each switched between
+        truck and drone with a new tour
         (:func:`routing.fstsp.route_moves.switch_and_retour`); after as many
         more, to the best plan with half of its customers re-inserted; and so
         on, in turn.
@@ -74,11 +75,7 @@ class SearchParameters:
         (:class:`routing.fstsp.insertion.Inserter`).
     polish_best : bool
         Improve each new best plan's truck tour by 2-opt and or-opt moves that
-        keep its sorties (:func:`routing.fstsp.route_moves.improve_route`), then
-        its drones' meeting stops between consecutive sorties
-        (:func:`routing.fstsp.sortie_moves.shift_meetings`); the plan driven
-        backwards (:func:`routing.fstsp.route_moves.mirror`, meeting stops
-        shifted) replaces it when shorter.
+        keep its sorties (:func:`routing.fstsp.route_moves.improve_route`).
     relaxation_time_s : float
         If positive, the second half of the run starts from the truck stops of
         the truck-work relaxation (:func:`routing.fstsp.construct.relaxed_plan`,
@@ -153,9 +150,10 @@ def alns(data: Data, plan: Plan, timing: Timing, stop: StoppingCriterion, rng: r
             # a new OR-Tools tour through the best plan's truck customers, its drone customers re-inserted
             partial, t = reroute(data, inserter, state.best, 5.0, 100, rng)
         elif kick and stage == 2:
-            # customers of the best plan switched between truck and drone, each with a new tour
+            # the best plan's sorties reshaped, then customers switched between truck and drone with new tours
+            partial, t = reshape_sorties(data, inserter, state.best, state.best_timing)
             chosen = rng.sample(range(1, data.c1), min(params.switches, n_cust))
-            partial, t = switch_and_retour(data, inserter, state.best, state.best_timing, chosen)
+            partial, t = switch_and_retour(data, inserter, partial, t, chosen)
         else:
             if kick:
                 current, cur_t, q = state.best, state.best_timing, max(q_max, n_cust // 2)
@@ -171,10 +169,6 @@ def alns(data: Data, plan: Plan, timing: Timing, stop: StoppingCriterion, rng: r
         if t.makespan < state.best_timing.makespan - 1e-6:
             if params.polish_best:
                 partial, t = improve_route(data, inserter, partial, t)
-                partial, t = shift_meetings(data, partial, t)
-                back, t_back = shift_meetings(data, *mirror(data, inserter, partial))
-                if t_back.feasible and t_back.makespan < t.makespan - 1e-6:
-                    partial, t = back, t_back
             _new_best(state, partial, t, started, progress)
             current, cur_t = partial, t
             score = 3.0
