@@ -513,8 +513,9 @@ def energy_figure(flights: pd.DataFrame, phases: pd.DataFrame, axis: str, title:
                                  hovertext=hover, hoverinfo="text"))
     fig.update_layout(title=title or ("flight time by phase against the endurance window" if time_axis else
                                       "energy by flight phase against the usable battery"),
-                      barmode="stack", height=160 + 24 * max(len(names), 1), margin=dict(l=220, r=20, t=60, b=50),
-                      legend=dict(orientation="h", y=1.02, yanchor="bottom", x=0, traceorder="normal"))
+                      barmode="stack", height=200 + 24 * max(len(names), 1), margin=dict(l=220, r=20, t=60, b=100),
+                      legend=dict(orientation="h", yref="container", y=0.01, yanchor="bottom", x=0,
+                                  traceorder="normal"))
     fig.update_xaxes(title=f"{'time' if time_axis else 'energy'} [{unit}]", rangemode="tozero")
     fig.update_yaxes(categoryorder="array", categoryarray=names[::-1], type="category", automargin=True)
     return fig
