@@ -24,6 +24,8 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
+from truckdrone.instances.atomic import write_bytes_atomic
+
 FLAGS = ("--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
          "--disable-background-networking", "--disable-component-update", "--disable-sync",
          "--disable-dev-shm-usage", "--hide-scrollbars", "--mute-audio")
@@ -231,7 +233,7 @@ class Chromium:
         if full_page:
             self._viewport(self.height_px)
         path = Path(path)
-        path.write_bytes(base64.b64decode(data))
+        write_bytes_atomic(path, base64.b64decode(data))
         return path
 
     def close(self) -> None:

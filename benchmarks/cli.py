@@ -11,12 +11,14 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from typing import Callable
 
-from truckdrone.benchmarks.data import add_data_argument
+from truckdrone.benchmarks.data import ENV_VAR, add_data_argument
 from truckdrone.benchmarks.index import write_index
 from truckdrone.energy.errors import InputError
+from truckdrone.instances.atomic import output_policy
 from truckdrone.benchmarks.sweep import EXECUTORS, SweepError
 
 
@@ -48,7 +50,8 @@ def benchmark_main(run: Callable[..., dict], description: str, default_out: str,
         extend(parser)
     args = parser.parse_args(argv)
     try:
-        summary = run(args.out, **run_kwargs(args), **(extra(args) if extra else {}))
+        with output_policy(inputs=[args.data or os.environ.get(ENV_VAR)]):  # results never replace the data
+            summary = run(args.out, **run_kwargs(args), **(extra(args) if extra else {}))
     except InputError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2

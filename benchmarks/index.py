@@ -13,6 +13,8 @@ import html
 from pathlib import Path
 from urllib.parse import quote
 
+from truckdrone.instances.atomic import write_text_atomic
+
 INDEX = "index.html"
 KINDS = (("figures", (".png", ".svg", ".html")), ("reports", (".md", ".txt")), ("tables", (".csv", ".json")))
 """Sections of the index and the file suffixes each lists."""
@@ -72,5 +74,5 @@ def write_index(out_dir, summary: dict, title: str) -> Path | None:
                 parts.append(f'<p><a href="{link}">{html.escape(rel)}</a> ({p.stat().st_size / 1024:.0f} kB)</p>')
     parts.append("</body></html>\n")
     path = out / INDEX
-    path.write_text("\n".join(parts), encoding="utf-8")
+    write_text_atomic(path, "\n".join(parts))
     return path

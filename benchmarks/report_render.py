@@ -33,6 +33,7 @@ import pandas as pd
 from truckdrone.benchmarks.browser import Chromium, find_chromium
 from truckdrone.benchmarks.cli import benchmark_main
 from truckdrone.energy.errors import InputError
+from truckdrone.instances.atomic import open_output, write_text_atomic
 from truckdrone.instances.generate import generate
 from truckdrone.routing.html_report import report
 from truckdrone.routing.solve import solve
@@ -58,7 +59,9 @@ def run(out_dir, quick: bool = False, workers: int = 1, executor: str = "local",
     result = solve(problem, stop=MaxRuntime(time_limit_s), seed=seed)
     start = time.perf_counter()
     rep = report(problem, result)
-    page = rep.write_html(out / "report_render.html")
+    page = out / "report_render.html"
+    with open_output(page) as fh:
+        rep.write_html(fh)
     build_s = time.perf_counter() - start
     summary = {"html": str(page), "html_bytes": page.stat().st_size, "customers": customers, "drones": drones,
                "sorties": len(result.solution.sorties) if result.solution else 0, "build_s": round(build_s, 3)}
@@ -69,7 +72,7 @@ def run(out_dir, quick: bool = False, workers: int = 1, executor: str = "local",
         return summary
     text = page.read_text(encoding="utf-8")
     baseline = out / "report_render_plotly_only.html"
-    baseline.write_text(text[: text.index("</head>")] + "</head><body></body></html>\n", encoding="utf-8")
+    write_text_atomic(baseline, text[: text.index("</head>")] + "</head><body></body></html>\n")
     rows = []
     for k in range(repeats):
         for name, path in (("report", page), ("plotly only", baseline)):
@@ -83,7 +86,8 @@ def run(out_dir, quick: bool = False, workers: int = 1, executor: str = "local",
                          "renderer_cpu_ms": round(1000 * cpu_s, 1), "svg_paths": svg,
                          "load_average_1min": round(os.getloadavg()[0], 2)})
     both = pd.DataFrame(rows)
-    both.to_csv(out / "report_render.csv", index=False)
+    with open_output(out / "report_render.csv", newline="") as fh:
+        both.to_csv(fh, index=False)
     frame = both[both.page == "report"]
     alone = both[both.page == "plotly only"]
     median = float(statistics.median(frame.render_ms))
@@ -94,7 +98,7 @@ def run(out_dir, quick: bool = False, workers: int = 1, executor: str = "local",
                     "plotly_only_median_render_ms": base_ms, "plotly_only_median_renderer_cpu_ms": base_cpu,
                     "csv": str(out / "report_render.csv")})
     md = out / "report_render.md"
-    md.write_text(f"# Report render time\n\n{customers} customers, {drones} drones, {summary['sorties']} sorties; "
+    md_content = (f"# Report render time\n\n{customers} customers, {drones} drones, {summary['sorties']} sorties; "
                   f"report {summary['html_bytes'] / 1e6:.2f} MB, built in {build_s:.2f} s.\n\n"
                   f"Render time in headless Chromium (navigation start to the second frame after load), "
                   f"{repeats} openings, each in a new browser: median **{median:.0f} ms** "
@@ -106,7 +110,8 @@ def run(out_dir, quick: bool = False, workers: int = 1, executor: str = "local",
                   + "|---|---|---|---|---|---|\n"
                   + "".join(f"| {r.page} | {r.opening} | {r.render_ms:.0f} | {r.renderer_cpu_ms:.0f} | {r.svg_paths} | "
                             f"{r.load_average_1min:.1f} |\n"
-                            for r in both.itertuples()), encoding="utf-8")
+                            for r in both.itertuples()))
+    write_text_atomic(md, md_content)
     summary["report"] = str(md)
     return summary
 

@@ -29,7 +29,7 @@ import os
 import stat
 import sys
 import tempfile
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import IO, Iterator
 
@@ -62,10 +62,15 @@ class OutputPolicy:
         Real paths (symbolic links resolved) of the files and folders the run reads.
     no_clobber : bool
         Refuse to replace any existing file.
+    written : set of str
+        Real paths this run has written: it may write them again (a result
+        file that grows, or one it rewrites) even inside an input folder or
+        under ``no_clobber``.
     """
 
     inputs: tuple[str, ...] = ()
     no_clobber: bool = False
+    written: set = field(default_factory=set)
 
 
 _POLICY: contextvars.ContextVar[OutputPolicy] = contextvars.ContextVar("truckdrone_output_policy",
@@ -79,11 +84,12 @@ def output_policy(inputs=(), no_clobber: bool = False) -> Iterator[OutputPolicy]
     Parameters
     ----------
     inputs : iterable of str or Path
-        Files and folders the run reads (missing ones are ignored).
+        Files and folders the run reads (None and empty names are skipped).
     no_clobber : bool
         Never replace an existing file.
     """
-    policy = OutputPolicy(tuple(os.path.realpath(p) for p in inputs if p is not None), bool(no_clobber))
+    policy = OutputPolicy(tuple(os.path.realpath(p) for p in inputs if p is not None and str(p) != ""),
+                          bool(no_clobber))
     token = _POLICY.set(policy)
     try:
         yield policy
@@ -136,14 +142,16 @@ def _target(path) -> _Target:
             raise OutputError(path, "is a block device or socket; refusing to write to it")
     elif not real.parent.is_dir():
         raise OutputError(path, f"folder {real.parent} does not exist")
+    own = str(real) in policy.written
     for inp in policy.inputs:
         same = st is not None and os.path.exists(inp) and os.path.samestat(st, os.stat(inp))
-        inside = st is not None and os.path.isdir(inp) and str(real).startswith(inp.rstrip(os.sep) + os.sep)
+        inside = (st is not None and not own and os.path.isdir(inp)
+                  and str(real).startswith(inp.rstrip(os.sep) + os.sep))
         if same or inside:
             raise OutputError(path, "is an input of this run; refusing to overwrite it")
     if st is None:
         return _Target("create", real, None, None)
-    if policy.no_clobber:
+    if policy.no_clobber and not own:
         raise OutputError(path, "exists; not replaced (no-clobber)")
     return _Target("replace", real, stat.S_IMODE(st.st_mode), (st.st_uid, st.st_gid))
 
@@ -187,6 +195,8 @@ def open_output(path, binary: bool = False, newline: str | None = None, append: 
         if fd is None:
             with open(target.path, ("a" if append else "w") + ("b" if binary else ""), **text_args) as fh:
                 yield fh
+            if target.kind != "through":
+                _POLICY.get().written.add(str(target.path))
             return
         # one of this process's descriptors: write through a duplicate, at its offset, after what is buffered
         for stream in (sys.stdout, sys.stderr):
@@ -225,6 +235,7 @@ def open_output(path, binary: bool = False, newline: str | None = None, append: 
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
+    _POLICY.get().written.add(str(target.path))
 
 
 def write_text_atomic(path, text: str, newline: str | None = None) -> Path:

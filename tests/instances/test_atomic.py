@@ -45,9 +45,22 @@ def test_policy_protects_every_existing_file_in_an_input_folder(tmp_path):
         with pytest.raises(OutputError, match="is an input of this run"):
             write_text_atomic(tmp_path / "in" / "data.csv", "y")
         write_text_atomic(tmp_path / "in" / "new.csv", "y")
+        write_text_atomic(tmp_path / "in" / "new.csv", "y again")  # a file of this run may be rewritten
+    assert (tmp_path / "in" / "new.csv").read_text() == "y again"
     assert (tmp_path / "in" / "data.csv").read_text() == "x"
     write_text_atomic(tmp_path / "in" / "data.csv", "z")  # outside the policy, an ordinary replacement
     assert (tmp_path / "in" / "data.csv").read_text() == "z"
+
+
+def test_no_clobber_lets_a_run_extend_its_own_files(tmp_path):
+    (tmp_path / "old.csv").write_text("x")
+    with output_policy(no_clobber=True):
+        with pytest.raises(OutputError, match="exists; not replaced"):
+            write_text_atomic(tmp_path / "old.csv", "y")
+        write_text_atomic(tmp_path / "new.csv", "a\n")
+        with open_output(tmp_path / "new.csv", append=True) as fh:
+            fh.write("b\n")
+    assert (tmp_path / "new.csv").read_text() == "a\nb\n"
 
 
 def test_a_missing_folder_is_named(tmp_path):
