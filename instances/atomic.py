@@ -156,6 +156,13 @@ def _target(path) -> _Target:
     return _Target("replace", real, stat.S_IMODE(st.st_mode), (st.st_uid, st.st_gid))
 
 
+def _remember(path: Path) -> None:
+    """Note that this run wrote ``path`` (only under a policy that restricts anything)."""
+    policy = _POLICY.get()
+    if policy.inputs or policy.no_clobber:
+        policy.written.add(str(path))
+
+
 def check_output(path) -> None:
     """Raise :class:`OutputError` now if ``path`` could not be written later (check before long work)."""
     _target(path)
@@ -196,7 +203,7 @@ def open_output(path, binary: bool = False, newline: str | None = None, append: 
             with open(target.path, ("a" if append else "w") + ("b" if binary else ""), **text_args) as fh:
                 yield fh
             if target.kind != "through":
-                _POLICY.get().written.add(str(target.path))
+                _remember(target.path)
             return
         # one of this process's descriptors: write through a duplicate, at its offset, after what is buffered
         for stream in (sys.stdout, sys.stderr):
@@ -235,7 +242,7 @@ def open_output(path, binary: bool = False, newline: str | None = None, append: 
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
-    _POLICY.get().written.add(str(target.path))
+    _remember(target.path)
 
 
 def write_text_atomic(path, text: str, newline: str | None = None) -> Path:
