@@ -4,7 +4,8 @@
 first signal sets a :class:`truckdrone.routing.stop.Interrupt` (the search
 stops at its next check and the command still prints and writes its best
 plan); a second one ends the process at once with status 128 + signal
-number, leaving any file being written untouched.
+number: a file being written keeps its old content and its temporary file
+is removed.
 
 The signal is noticed by a watcher thread that reads the interpreter's
 wake-up descriptor (:func:`signal.set_wakeup_fd`), so the interrupt is set
@@ -22,6 +23,7 @@ import sys
 import threading
 from typing import Iterator
 
+from truckdrone.instances.atomic import remove_pending
 from truckdrone.routing.stop import Interrupt
 
 STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
@@ -67,6 +69,7 @@ def catch_stop_signals(interrupt: Interrupt, notice: bool = True) -> Iterator[In
             if signum not in STOP_SIGNALS:
                 continue
             if interrupt.is_set:
+                remove_pending()
                 sys.stderr.write(f"\nerror: aborted ({signal.Signals(signum).name})\n")
                 sys.stderr.flush()
                 os._exit(exit_status(signum))

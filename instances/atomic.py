@@ -73,6 +73,9 @@ class OutputPolicy:
     written: set = field(default_factory=set)
 
 
+_PENDING: set[str] = set()
+"""Temporary files being written now (removed by :func:`remove_pending` before an abort)."""
+
 _POLICY: contextvars.ContextVar[OutputPolicy] = contextvars.ContextVar("truckdrone_output_policy",
                                                                        default=OutputPolicy())
 
@@ -163,6 +166,13 @@ def _remember(path: Path) -> None:
         policy.written.add(str(path))
 
 
+def remove_pending() -> None:
+    """Remove the temporary files of writes still in progress (for a process about to end abruptly)."""
+    for tmp in list(_PENDING):
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+
+
 def check_output(path) -> None:
     """Raise :class:`OutputError` now if ``path`` could not be written later (check before long work)."""
     _target(path)
@@ -217,6 +227,7 @@ def open_output(path, binary: bool = False, newline: str | None = None, append: 
         fd, tmp = tempfile.mkstemp(dir=folder, prefix=f".{target.path.name}.", suffix=".tmp")
     except PermissionError:
         raise OutputError(path, f"cannot create a file in {folder}: permission denied") from None
+    _PENDING.add(tmp)
     try:
         with os.fdopen(fd, "wb" if binary else "w", **text_args) as fh:
             yield fh
@@ -242,6 +253,8 @@ def open_output(path, binary: bool = False, newline: str | None = None, append: 
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
+    finally:
+        _PENDING.discard(tmp)
     _remember(target.path)
 
 

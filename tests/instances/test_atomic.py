@@ -4,7 +4,7 @@ import os
 
 import pytest
 
-from truckdrone.instances.atomic import OutputError, open_output, output_policy, write_text_atomic
+from truckdrone.instances.atomic import OutputError, open_output, output_policy, remove_pending, write_text_atomic
 
 
 def test_an_error_while_writing_leaves_the_old_file_and_no_temporary_file(tmp_path):
@@ -66,3 +66,15 @@ def test_no_clobber_lets_a_run_extend_its_own_files(tmp_path):
 def test_a_missing_folder_is_named(tmp_path):
     with pytest.raises(OutputError, match="does not exist"):
         write_text_atomic(tmp_path / "no" / "plan.json", "x")
+
+
+def test_remove_pending_deletes_the_temporary_file_of_a_write_in_progress(tmp_path):
+    out = tmp_path / "plan.json"
+    with pytest.raises(RuntimeError):
+        with open_output(out) as fh:
+            fh.write("half")
+            assert [p.name for p in tmp_path.iterdir()][0].startswith(".plan.json.")
+            remove_pending()  # what an abort on a second signal does before the process ends
+            assert list(tmp_path.iterdir()) == []
+            raise RuntimeError("aborted")
+    assert list(tmp_path.iterdir()) == []
