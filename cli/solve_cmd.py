@@ -10,6 +10,7 @@ from truckdrone.energy.errors import InputError
 from truckdrone.instances import write_solution
 from truckdrone.instances.atomic import open_output
 from truckdrone.routing.report import summary
+from truckdrone.routing.problem import OBJECTIVES
 from truckdrone.routing.solve import solve
 from truckdrone.routing.stop import Interrupt, MaxIterations, MaxRuntime, MultipleCriteria
 from truckdrone.cli.progress import HEARTBEAT_S, Heartbeat, Watch
@@ -39,6 +40,9 @@ def add_parser(sub) -> None:
                    help="stop the heuristic after N search iterations: with --seed the plan is repeatable "
                         "(with --time-limit too, whichever comes first)")
     q.add_argument("--seed", type=int, default=0, help="seed of the search's random choices")
+    q.add_argument("--objective", default=None, metavar="NAME[,NAME]",
+                   help="lexicographic objective of a drone-only problem: " + ", ".join(OBJECTIVES)
+                        + " (default makespan; problems with a truck: makespan only)")
     q.add_argument("--out", default=None, help="write the solution as truckdrone JSON")
     q.add_argument("--write-mfstsp-solution", default=None, help="write Murray & Raj's tbl_solutions layout")
     q.add_argument("--plot", default=None, help="PNG map of the plan")
@@ -51,6 +55,19 @@ def add_parser(sub) -> None:
                    help=f"no progress on stderr (else a line per new best plan and one every {HEARTBEAT_S:g} s)")
     q.add_argument("--json", action="store_true", help="print one JSON document instead of text")
     q.set_defaults(func=cmd_solve)
+
+
+def with_objective(problem, text: str):
+    """``problem`` with the lexicographic objective of ``--objective`` (comma-separated names)."""
+    from dataclasses import replace
+
+    from truckdrone.energy.errors import SpecError
+
+    names = tuple(n.strip() for n in text.split(","))
+    try:
+        return replace(problem, objective=names)
+    except SpecError as exc:
+        raise InputError(f"--objective {text}: {exc}") from None
 
 
 def _with_bound(problem, result, time_limit_s: float):
@@ -107,6 +124,8 @@ def cmd_solve(args):
     check_png(args.plot)
     problem = load_problem(args.problem, args.format, args.vehicles, args.drones, args.energy,
                            args.endurance_min, args.rules, drones_only=args.problem_kind == "multitrip")
+    if args.objective is not None:
+        problem = with_objective(problem, args.objective)
     if args.problem_kind == "fstsp" and len(problem.uavs) != 1:
         raise InputError(f"--problem fstsp has one drone; the problem has {len(problem.uavs)} (use --problem mfstsp)")
     if args.bound is not None and problem.kind not in ("tsp", "fstsp", "mfstsp"):
@@ -142,7 +161,8 @@ def _solve_and_write(args, problem, interrupt: Interrupt):
 
         result = replace(result, status="interrupted")
     if result.solution is None:
-        return {"problem": problem.name, "problem_class": problem.kind, "objective_s": None, "feasible": False,
+        return {"problem": problem.name, "problem_class": problem.kind, "objective_s": None, "objective_value": None,
+                "feasible": False,
                 "status": result.status, "bound_s": _num(result.bound_s), "runtime_s": result.runtime_s,
                 "truck_route": [], "sorties": [], "trips": [], "n_drone_customers": 0, "n_truck_customers": 0}
     solution, ev = result.solution, result.evaluation
@@ -152,6 +172,7 @@ def _solve_and_write(args, problem, interrupt: Interrupt):
         "problem_class": problem.kind,
         "objective": list(problem.objective),
         "objective_s": _num(result.objective_s),
+        "objective_value": _num(ev.objectives[problem.objective[0]]),
         "status": result.status,
         "bound_s": _num(result.bound_s),
         "runtime_s": result.runtime_s,
@@ -205,7 +226,9 @@ def _solve_and_write(args, problem, interrupt: Interrupt):
         return doc
     from truckdrone.routing.report import schedule_text
 
-    lines = [f"{problem.name}: {result.status}, makespan {result.objective_s:.3f} s"
+    first = problem.objective[0]
+    value = "" if first == "makespan" else f", {first} {ev.objectives[first]:.3f}"
+    lines = [f"{problem.name}: {result.status}{value}, makespan {result.objective_s:.3f} s"
              + (f" (bound {result.bound_s:.3f} s)" if result.bound_s is not None else "")
              + f", {doc['n_drone_customers']} drone / {doc['n_truck_customers']} truck customers, "
              f"{result.runtime_s:.1f} s", schedule_text(problem, ev)]

@@ -27,7 +27,7 @@ import numpy as np
 from truckdrone.energy import Battery, Drone, Environment, get_model, preset
 from truckdrone.energy.errors import InputError, SpecError
 from truckdrone.routing.legs import METRICS, distance_m, drone_legs, truck_times_s, with_end_depot
-from truckdrone.routing.problem import DroneMode, DroneType, Problem, Rules, Uav
+from truckdrone.routing.problem import ENERGY_COST_PER_KWH, DroneMode, DroneType, Problem, Rules, Uav
 from truckdrone.routing.result import Result
 from truckdrone.routing.solve import solve
 from truckdrone.routing.stop import StoppingCriterion
@@ -67,6 +67,10 @@ class Model:
         (x, y) in m or (lat, lon) in degrees.
     name : str
         Problem name.
+
+    Attributes ``horizon_s``, ``objective`` (lexicographic names from
+    :data:`truckdrone.routing.problem.OBJECTIVES`) and ``energy_cost_per_kwh``
+    (δ of ``energy-cost`` [$/kWh]) may be set before :meth:`data`.
     """
 
     def __init__(self, coordinates: str = "xy", name: str = "model"):
@@ -77,6 +81,7 @@ class Model:
         self.rules = Rules()
         self.horizon_s = math.inf
         self.objective: tuple[str, ...] = ("makespan",)
+        self.energy_cost_per_kwh = ENERGY_COST_PER_KWH      # δ of the energy-cost objective [$/kWh]
         self._depot: tuple[float, float] | None = None
         self._customers: list[_Customer] = []
         self._truck: dict | None = None
@@ -238,7 +243,8 @@ class Model:
                        drone_service_s=drone_service,
                        ready_s=vec([c.ready_s for c in cust], 0.0) if windows else None,
                        due_s=vec([c.due_s for c in cust], math.inf) if windows else None,
-                       horizon_s=self.horizon_s, objective=self.objective)
+                       horizon_s=self.horizon_s, objective=self.objective,
+                       energy_cost_per_kwh=self.energy_cost_per_kwh)
 
     def solve(self, stop: StoppingCriterion | None = None, seed: int = 0, method: str = "heuristic") -> Result:
         """:func:`truckdrone.routing.solve.solve` on :meth:`data`."""
