@@ -16,7 +16,7 @@ Writes into ``--out``:
 * ``tspd_agatz.md``: per cell our mean beside DPS/25, HGA-TAC+ best-of-runs /
   mean and ICP from ``published_means.csv`` (Lee, Kim, Park & Kwon 2025,
   Tables 10–12), the gap to ICP and the worst run time; for the range-limited
-  files our mean beside ICP's Table 14 means quoted in ``README_ORIGIN.md``
+  files our mean beside ICP's Table 14 means quoted in the set's origin note
   (n = 50);
 * ``tspd_agatz_gap.png``: our gap to ICP against n, one line per (set, α).
 
@@ -52,7 +52,7 @@ SIZES = (50, 75, 100, 175, 250, 375, 500)
 SETS = ("uniform", "singlecenter", "doublecenter")
 
 ICP_RANGE_MEANS_N50 = {5: 595.57, 10: 587.09, 15: 561.11, 20: 515.45, 30: 450.30, 40: 418.49, 50: 410.75}
-"""ICP's mean per range factor on the uniform n = 50 files (Lee et al. 2025, Table 14, as quoted in README_ORIGIN.md)."""
+"""ICP's mean per range factor on the uniform n = 50 files (Lee et al. 2025, Table 14, as quoted in the set's origin note)."""
 
 _NAME = re.compile(r"^(?P<set>uniform|singlecenter|doublecenter)(-alpha_(?P<alpha>\d))?-(?P<num>\d+)-n(?P<n>\d+)"
                    r"(-maxradius-(?P<radius>\d+))?\.txt$")
