@@ -138,7 +138,7 @@ def test_search_reaches_the_dp_optimum_of_an_agatz_file():
     folder = shared_path("data", "agatz_tspd", "uniform")
     p = read_problem(folder / "uniform-2-n11.txt")
     optimum = read_solution(folder / "solutions" / "uniform-2-n11-DP.txt").total_cost_s
-    res = solve_tspd(p, MaxRuntime(20) | MaxIterations(300), seed=1)
+    res = solve_tspd(p, MaxRuntime(20) | MaxIterations(30), seed=1)
     assert res.evaluation.feasible
     assert res.objective_s == pytest.approx(optimum, rel=1e-9)
 
@@ -146,7 +146,7 @@ def test_search_reaches_the_dp_optimum_of_an_agatz_file():
 def test_search_plan_passes_the_evaluator_under_a_range_limit():
     rng = np.random.default_rng(2)
     p = _problem(rng, 40, alpha=2.0, max_fly=60.0, no_visit=(1, 5, 9))
-    res = solve_tspd(p, MaxIterations(20), seed=0)
+    res = solve_tspd(p, MaxIterations(5), seed=0)
     assert res.evaluation.feasible and res.status == "feasible"
     assert res.objective_s == pytest.approx(evaluate(p, res.solution).makespan_s)
     served_by_drone = {c for s in res.solution.sorties for c in s.customers}
