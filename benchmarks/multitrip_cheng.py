@@ -98,10 +98,14 @@ def cases(folder: Path, quick: bool, exact_limit_s: float, heuristic_limit_s: fl
         for tag, objective in LINEAR_OBJECTIVES.items():
             rows.append(_case(folder, rec, tag, objective, "linear", "exact", exact_limit_s))
     table = pd.DataFrame(rows)
-    missing = [f for f in table["path"] if not Path(f).is_file()]
-    if missing:
-        raise InputError(f"{missing[0]}: no such file ({len(missing)} instance file(s) of the tables are missing)")
-    return table
+    present = table["path"].map(lambda f: Path(f).is_file())
+    if not present.all():
+        absent = sorted(set(table.loc[~present, "instance"]))
+        note(f"{folder}: no file for {len(absent)} instance(s) of the tables ({', '.join(absent[:3])}"
+             f"{', …' if len(absent) > 3 else ''}); their cases are left out")
+    if not present.any():
+        raise InputError(f"{folder}: none of the instance files of the published tables is there")
+    return table[present].reset_index(drop=True)
 
 
 def _case(folder: Path, rec: dict, tag: str, objective: tuple[str, ...], energy: str, method: str,
@@ -261,7 +265,7 @@ def run(out_dir="benchmarks/out/multitrip_cheng", quick: bool = False, workers: 
         scheduler: str | None = None, data=None, exact_limit_s: float | None = None,
         heuristic_limit_s: float | None = None, tables: str = "C1,C6,C2") -> dict:
     """Run the benchmark; returns the summary numbers."""
-    folder = require("cheng_drp_a", data)
+    folder = require("cheng_drp_a", data, quick)
     exact = exact_limit_s if exact_limit_s is not None else (60.0 if quick else 600.0)
     heuristic = heuristic_limit_s if heuristic_limit_s is not None else (20.0 if quick else 60.0)
     table = cases(folder, quick, exact, heuristic)
@@ -270,6 +274,8 @@ def run(out_dir="benchmarks/out/multitrip_cheng", quick: bool = False, workers: 
     if bad:
         raise InputError(f"--tables: unknown table {bad[0]!r}; choose from {', '.join(CPU_LIMIT_S)}")
     table = table[table["table"].isin(wanted)].reset_index(drop=True)
+    if table.empty:
+        raise InputError(f"no case of table(s) {tables} in {folder}")
     if quick:
         note(f"--quick: instances {', '.join(QUICK)} only")
     out = Path(out_dir)

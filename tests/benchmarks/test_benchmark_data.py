@@ -126,6 +126,7 @@ QUICK = {
     "mfstsp-archive": ["--time-limit", "0.1", "--uavs", "1", "--workers", "1"],
     "exact": ["--time-limit", "1"],
     "multitrip": ["--time-limit", "2"],
+    "multitrip-cheng": ["--exact-limit", "20", "--heuristic-limit", "2"],
     "report-render": ["--customers", "8", "--time-limit", "1", "--repeats", "1"],
 }
 """Options of the --quick runs below: short searches (the sample, not the limits, is under test)."""
