@@ -306,10 +306,6 @@ class Splitter:
             out.append(min([f[p] + backward[p] for p in range(b + 1, k1 + 1)]))
         return out
 
-    def move_cost(self, tour: np.ndarray, a: int, b: int, forward: list, backward: list) -> float:
-        """Split cost of one tour differing from the labelled tour only at positions a … b (:meth:`move_costs`)."""
-        return self.move_costs([(tour, a, b)], forward, backward)[0]
-
     # --- plans -------------------------------------------------------------------------------------
     def check_tour(self, tour) -> np.ndarray:
         """``tour`` as an int array, checked to be 0, a permutation of the customers, c + 1."""
@@ -348,7 +344,3 @@ def giant_tour(solution: Solution, end_depot: int) -> list[int]:
             out.extend(after.get(n, ()))
     return out + [end_depot]
 
-
-def best_split_cost(problem: Problem, tour, max_truck_nodes: int | None = None) -> float:
-    """Makespan of the best split of ``tour`` [s] (``inf`` if none is feasible)."""
-    return Splitter(problem, max_truck_nodes).split(tour).cost_s

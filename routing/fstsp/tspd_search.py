@@ -9,10 +9,11 @@ judges it by its best split into truck and drone operations
 1. start from the truck's TSP tour (OR-Tools guided local search for a tenth
    of the time, at most 20 s; nearest neighbour when the time is short), or
    from the giant tour of a given plan;
-2. improve it by first-improvement local search on neighbour lists: move a
+2. improve it by a descent on neighbour lists, taking for each customer in
+   turn its best improving move: move a
    node just before or after one of its nearest neighbours, swap it with one,
    or reverse the tour between them (2-opt); each candidate is priced by the
-   split incrementally (:meth:`Splitter.move_cost`: only the arcs near the
+   split incrementally, in batches (:meth:`Splitter.move_costs`: only the arcs near the
    change are recomputed);
 3. perturb (swap two short consecutive segments near a random position, or
    move a few random nodes next to random neighbours), re-optimise around the
@@ -56,7 +57,6 @@ class _Clock:
 
     def __init__(self, stop: StoppingCriterion):
         self.stop = stop
-        self.start = time.perf_counter()
 
     def out(self) -> bool:
         return self.stop.remaining_s() <= 0.0
@@ -171,8 +171,7 @@ class _Search:
         metric = np.asarray(p.truck_time_s, dtype=float)[1:c1, 1:c1]
         k = min(NEIGHBOURS, max(c1 - 2, 1))
         if c1 > 2:
-            near = np.argpartition(metric + np.diag(np.full(c1 - 1, np.inf)), k - 1 if k < c1 - 1 else c1 - 2,
-                                   axis=1)[:, :k] + 1
+            near = np.argpartition(metric + np.diag(np.full(c1 - 1, np.inf)), k - 1, axis=1)[:, :k] + 1
         else:
             near = np.zeros((1, 0), dtype=np.int64)
         self.near = np.vstack([np.zeros((1, near.shape[1]), dtype=np.int64), near])
@@ -212,7 +211,7 @@ class _Search:
                 yield rev, lo, hi
 
     def local_search(self, nodes) -> None:
-        """First-improvement descent from ``nodes`` (don't-look bits on the rest)."""
+        """Descent from ``nodes``, the best improving move of each customer in turn (don't-look bits on the rest)."""
         queue = list(dict.fromkeys(int(u) for u in nodes))
         queued = set(queue)
         while queue:
