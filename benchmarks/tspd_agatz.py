@@ -24,7 +24,7 @@ Where a size has more than ten files (n = 250, 375, 500) the paper does not
 say which ten it used; ``--first 10`` runs the ten lowest-numbered ones.
 Progress goes to stderr, one line per run.
 
-    python -m truckdrone.benchmarks.tspd_agatz --data DIR --quick
+    python -m truckdrone.benchmarks.tspd_agatz --quick            # the packaged sample when no --data is given
     python -m truckdrone.benchmarks.tspd_agatz --data DIR --sizes 50,75,100 --time-limit 20
 """
 
@@ -155,7 +155,7 @@ def read_published(folder: Path) -> dict[tuple[str, int, int], dict]:
 def run(sizes=SIZES, sets=SETS, alphas=(1, 2, 3), time_limit_s=30.0, out=Path("benchmarks/out/tspd-agatz"),
         quick=False, data=None, seed=0, first=None, radius_sizes=(50, 75, 100)) -> list[Run]:
     """Run every chosen file once (one process at a time), write the CSV, table and plot; return the runs."""
-    folder = require("agatz_tspd", data)
+    folder = require("agatz_tspd", data, quick)
     published = read_published(folder)
     if quick:
         sizes, sets, alphas, first, radius_sizes = (50, 100), SETS, (1, 2, 3), 1, (50,)

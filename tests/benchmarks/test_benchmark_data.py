@@ -128,6 +128,7 @@ QUICK = {
     "multitrip": ["--time-limit", "2"],
     "multitrip-cheng": ["--exact-limit", "20", "--heuristic-limit", "2"],
     "report-render": ["--customers", "8", "--time-limit", "1", "--repeats", "1"],
+    "tspd-agatz": ["--time-limit", "0.5"],
 }
 """Options of the --quick runs below: short searches (the sample, not the limits, is under test)."""
 SLOW = ("exact", "multitrip")
