@@ -5,8 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from truckdrone.cli.loading import FORMATS, load_problem, load_solution, solution_problem_options
-from truckdrone.cli.output import add_no_clobber, check_outputs, check_png
-from truckdrone.instances.atomic import open_output
+from truckdrone.cli.output import add_no_clobber, check_outputs, check_png, write_figures
 from truckdrone.routing.evaluate import evaluate
 from truckdrone.routing.report import schedule_text, summary
 
@@ -82,18 +81,7 @@ def cmd_show(args):
     ev = evaluate(problem, solution)
     doc = {"solution": args.solution, **summary(problem, solution, ev),
            "schedule": ev.schedule.to_dataframe().to_dict(orient="records") if ev.schedule else []}
-    if args.plot:
-        from truckdrone.routing.plotting import plot_solution
-
-        with open_output(args.plot, binary=True) as fh:
-            plot_solution(problem, solution, fh)
-        doc["plot"] = args.plot
-    if args.html:
-        from truckdrone.routing.html_report import report
-
-        with open_output(args.html) as fh:
-            report(problem, solution).write_html(fh)
-        doc["html"] = args.html
+    write_figures(args, problem, solution, doc)
     if args.json:
         return doc
     text = schedule_text(problem, ev)

@@ -92,3 +92,22 @@ def check_png(path, option: str = "--plot") -> None:
     """Refuse an image path whose suffix names another format than PNG (before any work)."""
     if path is not None and Path(path).suffix and Path(path).suffix.lower() != ".png":
         raise InputError(f"{option} {path}: maps are written as PNG; give a .png file name")
+
+
+def write_figures(args, problem, plan, doc: dict, title: str | None = None) -> None:
+    """The ``--plot`` PNG map and the ``--html`` report of ``plan`` (a Solution or a Result), named in ``doc``."""
+    from truckdrone.instances.atomic import open_output
+
+    if getattr(args, "plot", None):
+        from truckdrone.routing.plotting import plot_solution
+
+        solution = getattr(plan, "solution", plan)
+        with open_output(args.plot, binary=True) as fh:
+            plot_solution(problem, solution, fh, title=title)
+        doc["plot"] = args.plot
+    if getattr(args, "html", None):
+        from truckdrone.routing.html_report import report
+
+        with open_output(args.html) as fh:
+            report(problem, plan).write_html(fh)
+        doc["html"] = args.html

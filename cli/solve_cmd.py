@@ -5,10 +5,9 @@ from __future__ import annotations
 import math
 
 from truckdrone.cli.loading import FORMATS, load_problem
-from truckdrone.cli.output import add_no_clobber, check_outputs, check_png
+from truckdrone.cli.output import add_no_clobber, check_outputs, check_png, write_figures
 from truckdrone.energy.errors import InputError
 from truckdrone.instances import write_solution
-from truckdrone.instances.atomic import open_output
 from truckdrone.routing.report import summary
 from truckdrone.routing.problem import OBJECTIVES
 from truckdrone.routing.solve import solve
@@ -210,18 +209,7 @@ def _solve_and_write(args, problem, interrupt: Interrupt):
                        problem_type="mFSTSP IP" if args.method == "exact" else "mFSTSP Heuristic",
                        cutoff_s=_time_limit_s(args) or 0.0)
         doc["mfstsp_solution"] = args.write_mfstsp_solution
-    if args.plot:
-        from truckdrone.routing.plotting import plot_solution
-
-        with open_output(args.plot, binary=True) as fh:
-            plot_solution(problem, solution, fh, title=f"{problem.name}: {result.objective_s:.1f} s")
-        doc["plot"] = args.plot
-    if args.html:
-        from truckdrone.routing.html_report import report
-
-        with open_output(args.html) as fh:
-            report(problem, result).write_html(fh)
-        doc["html"] = args.html
+    write_figures(args, problem, result, doc, title=f"{problem.name}: {result.objective_s:.1f} s")
     if args.json:
         return doc
     from truckdrone.routing.report import schedule_text
