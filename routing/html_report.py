@@ -13,8 +13,8 @@ without a network.
 
 The map draws node coordinates as they are: (x, y) in m, or (longitude,
 latitude) in degrees with the latitude axis stretched by 1 / cos(latitude) so
-that distances look right; there is no background map.  The figures need the
-optional dependency plotly (``pip install "truckdrone[report]"``).
+that distances look right; there is no background map.  The figures are
+plotly's, which inlines its JavaScript in the page, so a report opens offline.
 """
 
 from __future__ import annotations
@@ -62,11 +62,9 @@ _EPS_S = 1e-9
 
 
 def _plotly():
-    try:
-        import plotly.graph_objects as go
-        from plotly.subplots import make_subplots
-    except ModuleNotFoundError:
-        raise InputError('the HTML report needs plotly: pip install "truckdrone[report]"') from None
+    """plotly's figure modules, imported on first use (they take a while to load)."""
+    import plotly.graph_objects as go
+    from plotly.subplots import make_subplots
     return go, make_subplots
 
 

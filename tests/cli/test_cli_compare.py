@@ -7,12 +7,11 @@ from pathlib import Path
 
 import pytest
 
-pytest.importorskip("plotly", reason="compare builds its figures with plotly (pip install 'truckdrone[report]')")
 
-from truckdrone.cli.loading import load_problem  # noqa: E402
-from truckdrone.cli.main import main  # noqa: E402
-from truckdrone.routing.evaluate import evaluate  # noqa: E402
-from truckdrone.routing.solution import Solution, Sortie  # noqa: E402
+from truckdrone.cli.loading import load_problem
+from truckdrone.cli.main import main
+from truckdrone.routing.evaluate import evaluate
+from truckdrone.routing.solution import Solution, Sortie
 
 SMALL = Path(__file__).resolve().parents[2] / "instances" / "examples" / "small-8.json"
 

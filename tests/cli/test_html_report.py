@@ -18,14 +18,13 @@ from pathlib import Path
 
 import pytest
 
-pytest.importorskip("plotly", reason="the HTML reports need plotly (pip install 'truckdrone[report]')")
 
-from truckdrone.benchmarks.browser import Chromium, find_chromium  # noqa: E402
-from truckdrone.cli.loading import load_problem  # noqa: E402
-from truckdrone.cli.main import main  # noqa: E402
-from truckdrone.instances import read_solution  # noqa: E402
-from truckdrone.routing.html_report import report  # noqa: E402
-from truckdrone.routing.solution import Solution, Sortie, Trip  # noqa: E402
+from truckdrone.benchmarks.browser import Chromium, find_chromium
+from truckdrone.cli.loading import load_problem
+from truckdrone.cli.main import main
+from truckdrone.instances import read_solution
+from truckdrone.routing.html_report import report
+from truckdrone.routing.solution import Solution, Sortie, Trip
 
 ROOT = Path(__file__).resolve().parents[2]
 SMALL = ROOT / "instances" / "examples" / "small-8.json"

@@ -8,11 +8,10 @@ import re
 import numpy as np
 import pytest
 
-pytest.importorskip("plotly", reason="the HTML report needs plotly (pip install 'truckdrone[report]')")
 
-import truckdrone as td  # noqa: E402
-from truckdrone.instances.generate import generate  # noqa: E402
-from truckdrone.routing.html_report import PHASES, compare, report, write_html  # noqa: E402
+import truckdrone as td
+from truckdrone.instances.generate import generate
+from truckdrone.routing.html_report import PHASES, compare, report, write_html
 
 
 @pytest.fixture(scope="module")
