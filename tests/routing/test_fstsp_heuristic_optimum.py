@@ -42,7 +42,9 @@ def _rules(name: str) -> Rules:
 
 
 def _optimum(problem) -> float:
-    exact = solve_exact(problem, 120.0)
+    # one CP-SAT worker: a deterministic proof (a portfolio may end on a model optimum whose re-timed
+    # plan is not within the rounding of the bound, and then reports "feasible")
+    exact = solve_exact(problem, 120.0, workers=1)
     assert exact.status == "optimal"
     return exact.objective_s
 
