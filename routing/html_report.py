@@ -61,6 +61,13 @@ PHASE_COLUMNS = ["flight", "phase", "duration_s", "energy_j"]
 _EPS_S = 1e-9
 
 
+def _local_trip_reports(part, reports):
+    """Each trip report with its trip in the based view's numbering and its drone class there."""
+    classes = part.problem.drone_class_index
+    for r, local in zip(reports, local_trips(part, [_as_trip(r) for r in reports])):
+        yield r, local, int(classes[local.drone])
+
+
 def _plotly():
     """plotly's figure modules, imported on first use (they take a while to load)."""
     import plotly.graph_objects as go
@@ -213,10 +220,7 @@ def flight_tables(problem: Problem, solution: Solution, evaluation: Evaluation) 
     if evaluation.trips and problem.based:
         part = based_part(problem)
         mt = part.problem
-        classes = mt.drone_class_index
-        for r in evaluation.trips:
-            local = local_trips(part, [_as_trip(r)])[0]
-            k = int(classes[local.drone])
+        for r, local, k in _local_trip_reports(part, evaluation.trips):
             cls = mt.fleet[k]
             profile = FlightProfile.from_segments(trip_segments(mt, k, local.customers))
             name = f"drone {r.drone}: {_path_label(problem, (0, *r.customers, 0))}"
@@ -264,10 +268,8 @@ def timeline_table(problem: Problem, solution: Solution, evaluation: Evaluation)
     if evaluation.trips and problem.based:
         part = based_part(problem)
         mt = part.problem
-        classes = mt.drone_class_index
-        for r in evaluation.trips:
-            local = local_trips(part, [_as_trip(r)])[0]
-            cls = mt.fleet[int(classes[local.drone])]
+        for r, local, k in _local_trip_reports(part, evaluation.trips):
+            cls = mt.fleet[k]
             vehicle = f"drone {r.drone}"
             t, here = r.start_s, 0
             for c_local, c in zip(local.customers, r.customers):
