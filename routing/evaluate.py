@@ -27,6 +27,7 @@ from truckdrone.routing.round_trips import round_trip_blocks, round_trip_s, roun
 from truckdrone.routing.solution import Evaluation, Operation, Schedule, Solution, Sortie, SortieTiming
 from truckdrone.routing.views import based_part, local_trips, truck_part
 from truckdrone.routing import sorties as sortie_energy
+from truckdrone.routing.speeds import SortieSpeeds, policy_speeds
 
 TOL_S = 1e-5
 """Tolerance for time comparisons [s] (the archive prints 6 decimals)."""
@@ -113,6 +114,9 @@ def check_structure(problem: Problem, solution: Solution, elsewhere: dict[int, i
             other.append(f"{label}: parcels of {load:.4g} kg exceed the drone's capacity {dtype.capacity_kg:.4g} kg")
         if s.launch == 0 and s.recovery == c1 and not problem.rules.allow_depot_round_trip:
             other.append(f"{label}: a depot round trip is not allowed under rules {problem.rules.name}")
+        msg = check_speeds(problem, s)
+        if msg:
+            (other if msg.startswith("speeds:") else fatal).append(f"{label}: {msg}")
         (trips if round_trip else per_drone.setdefault(s.drone, [])).append(s)
     for j in problem.customers:
         k = served.get(j, 0) + (elsewhere or {}).get(j, 0)
@@ -139,6 +143,38 @@ def check_structure(problem: Problem, solution: Solution, elsewhere: dict[int, i
                 fatal.append(f"drone {t.drone}: round trip from node {t.launch} while it is on the sortie "
                              f"launched at {s.launch} and recovered at {s.recovery}")
     return fatal, other
+
+
+SPEED_TOL_M_S = 0.005
+"""How far a leg's speed may lie from its fixed policy's speed [m/s] (files round speeds to 0.01 m/s)."""
+
+
+def check_speeds(problem: Problem, sortie: Sortie) -> str | None:
+    """What is wrong with the leg speeds a sortie names, or None.
+
+    A message starting ``"speeds:"`` still allows a schedule; others do not.
+    """
+    if sortie.speeds_m_s is None:
+        return None
+    sp = problem.uav(sortie.drone).type.speeds
+    legs = len(sortie.stops) - 1
+    if sp is None:
+        return "names leg speeds, but its drone type's legs take their tabulated times (no speed bounds)"
+    if len(sortie.speeds_m_s) != legs:
+        return f"names {len(sortie.speeds_m_s)} leg speeds for {legs} legs"
+    if not all(math.isfinite(v) and v > 0 for v in sortie.speeds_m_s):
+        return f"leg speeds must be positive and finite, got {list(sortie.speeds_m_s)}"
+    for leg, v in enumerate(sortie.speeds_m_s):
+        if not sp.min_m_s * (1 - 1e-9) <= v <= sp.max_m_s * (1 + 1e-9):
+            return f"speeds: leg {leg + 1} at {v:.6g} m/s is outside [{sp.min_m_s:g}, {sp.max_m_s:g}] m/s"
+    dtype = problem.uav(sortie.drone).type
+    fixed = policy_speeds(problem, dtype, [np.array([n]) for n in sortie.stops])
+    if fixed is not None:
+        for leg, (v, want) in enumerate(zip(sortie.speeds_m_s, fixed[0])):
+            if abs(v - want) > SPEED_TOL_M_S + 1e-9 * want:
+                return (f"speeds: leg {leg + 1} at {v:.6g} m/s, but the policy {sp.policy} flies it at "
+                        f"{want:.6g} m/s")
+    return None
 
 
 def required_operations(problem: Problem, solution: Solution) -> dict[int, list[str]]:
@@ -168,23 +204,54 @@ def check_order(node: int, order, required) -> str | None:
     return None
 
 
-def _prepare(problem: Problem, solution: Solution) -> tuple[dict, dict, dict]:
-    """Endurance window and flight time of every sortie, and the sortie per (node, op)."""
-    end, flight, by_op = {}, {}, {}
+def _prepare(problem: Problem, solution: Solution) -> tuple[dict, dict, dict, dict]:
+    """Endurance window and flight time of every sortie, the sortie per (node, op), chosen-speed frontiers.
+
+    A sortie that names no speeds under a chosen speed policy gets the
+    shortest flight and the longest window the battery allows at any speeds
+    (:class:`routing.speeds.SortieSpeeds`); its speeds are chosen for the
+    window of the schedule (:func:`_flown`).
+    """
+    end, flight, by_op, frontier = {}, {}, {}, {}
     groups: dict[tuple, list[Sortie]] = {}
     for s in solution.sorties:
-        groups.setdefault((problem.uav(s.drone).type, len(s.customers)), []).append(s)
-    for (dtype, _), lst in groups.items():
+        dtype = problem.uav(s.drone).type
+        chosen = s.speeds_m_s is None and dtype.speeds is not None and dtype.speeds.policy in ("variable", "endurance")
+        groups.setdefault((dtype, len(s.customers), s.speeds_m_s is not None, chosen), []).append(s)
+    for (dtype, _, named, chosen), lst in groups.items():
         stops = [np.array([s.stops[a] for s in lst]) for a in range(len(lst[0].stops))]
-        ends = sortie_energy.endurance_s(problem, dtype, stops)
-        flights = sortie_energy.flight_time_s(problem, dtype, stops)
-        for s, e, f in zip(lst, ends, flights):
+        if chosen:
+            speeds = np.full((len(lst), len(stops) - 1), dtype.speeds.max_m_s)
+            frontiers = SortieSpeeds(problem, dtype, stops)
+            for k, s in enumerate(lst):
+                frontier[s] = (frontiers, k)
+        elif named:
+            speeds = np.array([s.speeds_m_s for s in lst])
+        else:
+            speeds = policy_speeds(problem, dtype, stops)
+        ends = sortie_energy.endurance_s(problem, dtype, stops, speeds)
+        flights = sortie_energy.flight_time_s(problem, dtype, stops, speeds)
+        for k, (s, e, f) in enumerate(zip(lst, ends, flights)):
             end[s], flight[s] = float(e), float(f)
+            if chosen and math.isfinite(frontiers.flight_s[k]):
+                end[s], flight[s] = float(frontiers.window_s[k]), float(frontiers.flight_s[k])
     for s in solution.sorties:
         if s.launch != s.recovery:
             by_op[(s.launch, f"L{s.drone}")] = s
             by_op[(s.recovery, f"R{s.drone}")] = s
-    return end, flight, by_op
+    return end, flight, by_op, frontier
+
+
+def _flown(problem: Problem, sortie: Sortie, window_s: float, frontier: dict) -> tuple[float, ...] | None:
+    """The leg speeds a sortie flies for its take-off-to-touchdown window (None: tabulated legs)."""
+    dtype = problem.uav(sortie.drone).type
+    if sortie.speeds_m_s is not None:
+        return sortie.speeds_m_s
+    if sortie in frontier:
+        table, k = frontier[sortie]
+        return table.choose(k, window_s, dtype.speeds.policy)
+    fixed = policy_speeds(problem, dtype, [np.array([n]) for n in sortie.stops])
+    return None if fixed is None else tuple(float(v) for v in fixed[0])
 
 
 def least_schedule(problem: Problem, solution: Solution, orders: dict[int, tuple[str, ...]],
@@ -403,7 +470,7 @@ def evaluate_truck(problem: Problem, solution: Solution, beam_width: int = 64,
         if msg:
             return Evaluation(math.inf, False, tuple(violations + [msg]), None, {})
         orders[node] = tuple(order)
-    end, flight, by_op = _prepare(problem, solution)
+    end, flight, by_op, frontier = _prepare(problem, solution)
     missing = [n for n in solution.truck_route if n not in orders]
     if missing:
         candidates = best_orders(problem, solution, required, orders, flight, by_op, beam_width, end=end)
@@ -423,12 +490,12 @@ def evaluate_truck(problem: Problem, solution: Solution, beam_width: int = 64,
         orders = candidates[0]
         times = least_schedule(problem, solution, orders, end, flight, by_op, with_endurance=False)
         violations.append("endurance: no schedule meets every sortie's endurance with these operation orders")
-    schedule, energy_violations = _build_schedule(problem, solution, orders, times, end, flight)
+    schedule, energy_violations = _build_schedule(problem, solution, orders, times, end, flight, frontier)
     violations.extend(energy_violations)
     return Evaluation(schedule.makespan_s, not violations, tuple(violations), schedule, orders)
 
 
-def _build_schedule(problem, solution, orders, times, end, flight):
+def _build_schedule(problem, solution, orders, times, end, flight, frontier):
     rules = problem.rules
     route = solution.truck_route
     violations = []
@@ -463,38 +530,50 @@ def _build_schedule(problem, solution, orders, times, end, flight):
         else:
             takeoff = op_end[l_key] if rules.drone_departs_at == "launch_end" else op_start[l_key]
             touchdown = op_start[(s.recovery, f"R{s.drone}")]
+        stops = s.stops
+        speeds = _flown(problem, s, touchdown - takeoff, frontier)
+        one = [np.array([n]) for n in stops]
+        flown = None if speeds is None else np.array([speeds])
+        if s in frontier:
+            e = float(sortie_energy.endurance_s(problem, dtype, one, flown)[0])
+            f = float(sortie_energy.flight_time_s(problem, dtype, one, flown)[0])
+        else:
+            e, f = end[s], flight[s]
+        profile = sortie_energy.route_flight_profile(problem, dtype, one, flown)
         arrivals, departures = [], []
         t = takeoff
-        stops = s.stops
+        segment = 0
         for a in range(len(s.customers)):
-            t += float(dtype.time_s[stops[a], stops[a + 1]])
+            t += float(profile.duration_s[0, segment:segment + 3].sum())
             arrivals.append(t)
             t += dtype.service_time_s
             departures.append(t)
-        hover = max(touchdown - takeoff - flight[s], 0.0)
-        e = end[s]
+            segment += 4
+        hover = max(touchdown - takeoff - f, 0.0)
         if rules.endurance_window == "takeoff_to_touchdown":
             used = touchdown - takeoff
         elif rules.endurance_window == "flight_plus_recovery":
-            used = flight[s] + dtype.recovery_time_s
+            used = f + dtype.recovery_time_s
         elif s in trip_times:
             used = trip_times[s][3] - trip_times[s][0]
         elif s.launch != 0:
             used = op_end[(s.recovery, f"R{s.drone}")] - op_start[l_key]
         else:
-            used = flight[s] + problem.launch_time_s(dtype, 0) + dtype.recovery_time_s
+            used = f + problem.launch_time_s(dtype, 0) + dtype.recovery_time_s
         slack = e - used
         label = f"sortie (drone {s.drone}, {s.launch}→{'→'.join(map(str, s.customers))}→{s.recovery})"
         if e == -math.inf:
             what = "endurance" if dtype.model.kind == "limit" else "energy"
-            violations.append(f"{label}: {what}: the flight alone ({flight[s]:.3f} s) exceeds what the drone's "
-                              f"{dtype.model.name} model and battery allow")
+            violations.append(f"{label}: {what}: the flight alone ({f:.3f} s) exceeds what the drone's "
+                              f"{dtype.model.name} model and battery allow" + (" at any speed" if s in frontier else ""))
         elif slack < -TOL_S:
             violations.append(f"{label}: endurance: needs {used:.3f} s but the window is {e:.3f} s "
                               f"(hover {hover:.3f} s counted)" if rules.endurance_window == "takeoff_to_touchdown"
                               else f"{label}: endurance: needs {used:.3f} s but the limit is {e:.3f} s")
-        energy = float(sortie_energy.energy_j(problem, dtype, [np.array([n]) for n in stops], hover)[0])
-        timings.append(SortieTiming(s, takeoff, touchdown, tuple(arrivals), tuple(departures), hover, e, slack, energy))
+        energy = float(sortie_energy.energy_j(problem, dtype, one, hover, flown)[0])
+        cruise = profile.ground_speed_m_s[0, 1::4]
+        timings.append(SortieTiming(s, takeoff, touchdown, tuple(arrivals), tuple(departures), hover, e, slack, energy,
+                                    tuple(float(v) for v in cruise)))
     arrival = {n: times[("a", p)] for p, n in enumerate(route)}
     departure = {n: times[("h", p)] for p, n in enumerate(route)}
     makespan = _makespan(problem, solution, times, orders)

@@ -34,6 +34,12 @@ DroneMode = Literal["carried", "based"]
 
 ServiceMode = Literal["ground", "hover"]
 
+SPEED_POLICIES = ("maximum", "maximum-range", "variable", "endurance")
+"""How the cruise speed of each sortie leg is set (``docs/speeds.md``): the drone's maximum; the speed of
+least energy per metre for the leg's payload (capped by the bounds); chosen by the planner for the least
+makespan, then the least energy (``variable``); or the same timing flown as slowly as the window and the
+battery allow (``endurance``)."""
+
 OBJECTIVES = ("makespan", "energy", "flight_time", "drones", "travel", "energy-cost", "travel+energy-cost")
 """Objective names: when the last vehicle is back [s], total drone energy [J], total drone
 take-off-to-touchdown time [s], number of based drones used, total arc cost R of the based
@@ -171,6 +177,35 @@ class Rules:
                    allow_return_to_launch=True)
 
 
+@dataclass(frozen=True)
+class Speeds:
+    """Cruise speed as a decision: bounds and policy of a drone type's sortie legs.
+
+    Parameters
+    ----------
+    min_m_s, max_m_s : float
+        Slowest and fastest cruise ground speed [m/s], 0 < min <= max.
+    policy : {"maximum", "maximum-range", "variable", "endurance"}
+        How the planner sets each leg's speed (:data:`SPEED_POLICIES`).
+    """
+
+    min_m_s: float
+    max_m_s: float
+    policy: str = "maximum"
+
+    def __post_init__(self):
+        for name in ("min_m_s", "max_m_s"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, (int, float, np.number)) or not 0 < value < math.inf:
+                raise SpecError(f"speeds.{name}", f"must be a positive finite speed, got {value!r}")
+        if self.min_m_s > self.max_m_s:
+            raise SpecError("speeds.min_m_s", f"{self.min_m_s} m/s is above the maximum {self.max_m_s} m/s")
+        if self.policy not in SPEED_POLICIES:
+            raise SpecError("speeds.policy", f"unknown speed policy {self.policy!r}; known: {', '.join(SPEED_POLICIES)}")
+        object.__setattr__(self, "min_m_s", float(self.min_m_s))
+        object.__setattr__(self, "max_m_s", float(self.max_m_s))
+
+
 @dataclass(frozen=True, eq=False)
 class DroneType:
     """A kind of drone with its energy model, battery and travel data.
@@ -206,6 +241,10 @@ class DroneType:
         At a customer a based drone lands and waits with motors off
         (``"ground"``) or hovers with the parcel on board for the service time
         (``"hover"``).
+    speeds : Speeds or None
+        Carried drones: the bounds and policy of each sortie leg's cruise speed.
+        None: every leg takes its tabulated ``cruise_s`` and a sortie names no
+        speeds.
     """
 
     name: str
@@ -223,6 +262,7 @@ class DroneType:
     max_parcels: int = 1_000_000
     turnaround_s: float = 0.0
     service_mode: ServiceMode = "ground"
+    speeds: Speeds | None = None
 
     def __post_init__(self):
         for name in ("capacity_kg", "launch_time_s", "recovery_time_s", "service_time_s", "turnaround_s"):
@@ -242,6 +282,21 @@ class DroneType:
                 raise SpecError(name, f"must be a square matrix of shape {shape}, got {np.shape(arr)}")
             if not np.all(np.isfinite(arr)) or np.any(np.asarray(arr) < 0):
                 raise SpecError(name, "must hold finite non-negative values")
+
+        if self.speeds is not None:
+            if not isinstance(self.speeds, Speeds):
+                raise SpecError("speeds", f"must be a Speeds or None, got {self.speeds!r}")
+            if self.mode != "carried":
+                raise SpecError("speeds", "speeds are decisions of carried drones' sorties only")
+            if self.model.kind == "limit" and self.speeds.policy != "maximum":
+                raise SpecError("speeds.policy", f"the {self.model.name} model has no power curve: "
+                                                 f"only the policy 'maximum' applies, got {self.speeds.policy!r}")
+
+    def with_speed_policy(self, policy: str) -> "DroneType":
+        """The same type with another speed policy (it must have :attr:`speeds`)."""
+        if self.speeds is None:
+            raise SpecError("speeds", f"drone type {self.name!r} has no speed bounds: its legs take their tabulated times")
+        return replace(self, speeds=replace(self.speeds, policy=policy))
 
     @cached_property
     def time_s(self) -> np.ndarray:
@@ -456,6 +511,17 @@ class Problem:
     def with_rules(self, rules: Rules) -> "Problem":
         """The same problem under other rules."""
         return replace(self, rules=rules)
+
+    def with_speed_policy(self, policy: str) -> "Problem":
+        """The same problem with every carried drone type under speed policy ``policy``."""
+        types: dict[int, DroneType] = {}
+        uavs = []
+        for u in self.uavs:
+            t = u.type
+            if t.mode == "carried":
+                t = types.setdefault(id(t), t.with_speed_policy(policy))
+            uavs.append(Uav(u.id, t))
+        return replace(self, uavs=tuple(uavs))
 
     def with_uavs(self, uavs) -> "Problem":
         """The same problem with another fleet."""

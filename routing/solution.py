@@ -19,15 +19,29 @@ import pandas as pd
 
 @dataclass(frozen=True)
 class Sortie:
-    """Drone ``drone`` leaves the truck at ``launch``, serves ``customers`` in order, meets it at ``recovery``."""
+    """Drone ``drone`` leaves the truck at ``launch``, serves ``customers`` in order, meets it at ``recovery``.
+
+    ``speeds_m_s`` gives the cruise ground speed of each leg [m/s] (one per
+    leg: launch → first customer, …, last customer → recovery) for a drone
+    type whose speeds are decisions (:class:`routing.problem.Speeds`); None
+    leaves them to the type's speed policy.
+    """
 
     drone: int
     launch: int
     customers: tuple[int, ...]
     recovery: int
+    speeds_m_s: tuple[float, ...] | None = None
 
     def __post_init__(self):
         object.__setattr__(self, "customers", tuple(int(c) for c in self.customers))
+        if self.speeds_m_s is not None:
+            object.__setattr__(self, "speeds_m_s", tuple(float(v) for v in self.speeds_m_s))
+
+    def with_speeds(self, speeds_m_s) -> "Sortie":
+        """The same sortie flown at ``speeds_m_s`` (None: the policy's)."""
+        return Sortie(self.drone, self.launch, self.customers, self.recovery,
+                      None if speeds_m_s is None else tuple(speeds_m_s))
 
     @property
     def stops(self) -> tuple[int, ...]:
@@ -164,6 +178,9 @@ class SortieTiming:
         End − (touchdown − take-off) [s], under the endurance rule in force.
     energy_j : float
         Energy used, hover included [J]; NaN for limit models.
+    speeds_m_s : tuple of float
+        Cruise ground speed of each leg [m/s] (0 for a leg of no length), as
+        given by the sortie or chosen under its type's speed policy.
     """
 
     sortie: Sortie
@@ -175,6 +192,7 @@ class SortieTiming:
     endurance_s: float
     slack_s: float
     energy_j: float
+    speeds_m_s: tuple[float, ...] = ()
 
 
 @dataclass(frozen=True)

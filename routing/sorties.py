@@ -1,4 +1,4 @@
-"""Energy of drone sorties: flight profiles from leg data, endurance windows, candidate tables.
+"""Energy of drone sorties: flight profiles from leg data and endurance windows.
 
 A sortie ``(v, i, j, k)`` leaves the truck at ``i``, serves customer ``j``
 and meets the truck at ``k``.  Its flight profile is take-off, cruise and
@@ -21,15 +21,21 @@ from truckdrone.routing.problem import DroneType, Problem
 _LEG_KINDS = np.array([K.CLIMB, K.CRUISE, K.DESCENT], dtype=np.int8)
 
 
-def _leg_arrays(dtype: DroneType, frm: np.ndarray, to: np.ndarray, payload: np.ndarray):
-    """Segment arrays (N, 3) of the legs frm → to."""
+def _leg_arrays(dtype: DroneType, frm: np.ndarray, to: np.ndarray, payload: np.ndarray, speed=None):
+    """Segment arrays (N, 3) of the legs frm → to; ``speed`` [m/s] (N,) replaces the tabulated cruise where finite."""
     drone = dtype.model.drone
     tt = dtype.takeoff_s[frm, to]
     ft = dtype.cruise_s[frm, to]
     lt = dtype.landing_s[frm, to]
     dist = dtype.distance_m[frm, to]
     with np.errstate(divide="ignore", invalid="ignore"):
-        speed = np.where(ft > 0, dist / np.where(ft > 0, ft, 1.0), 0.0)
+        tabulated = np.where(ft > 0, dist / np.where(ft > 0, ft, 1.0), 0.0)
+        if speed is None:
+            speed = tabulated
+        else:
+            chosen = np.isfinite(speed) & (speed > 0)
+            ft = np.where(chosen, np.where(dist > 0, dist / np.where(chosen, speed, 1.0), 0.0), ft)
+            speed = np.where(chosen & (dist > 0), speed, tabulated)
     zeros = np.zeros_like(tt)
     duration = np.stack([tt, ft, lt], axis=-1)
     ground = np.stack([zeros, speed, zeros], axis=-1)
@@ -40,109 +46,67 @@ def _leg_arrays(dtype: DroneType, frm: np.ndarray, to: np.ndarray, payload: np.n
     return kind, duration, ground, vertical, load
 
 
-def route_flight_profile(problem: Problem, dtype: DroneType, stops: Sequence[np.ndarray]) -> FlightProfile:
+def leg_payloads(problem: Problem, stops: Sequence[np.ndarray]) -> np.ndarray:
+    """Payload on board on each leg of sorties through ``stops`` [kg], shape (N, legs)."""
+    stops = [np.atleast_1d(np.asarray(s, dtype=int)) for s in stops]
+    customers = stops[1:-1]
+    on_board = sum((problem.parcel_kg[c] for c in customers), np.zeros(stops[0].shape))
+    out = []
+    for leg in range(len(stops) - 1):
+        out.append(on_board)
+        if leg < len(customers):
+            on_board = np.maximum(on_board - problem.parcel_kg[customers[leg]], 0.0)
+    return np.stack(out, axis=-1)
+
+
+def route_flight_profile(problem: Problem, dtype: DroneType, stops: Sequence[np.ndarray],
+                         speeds=None) -> FlightProfile:
     """Flight profiles of sorties visiting ``stops`` = (i, j₁, …, j_m, k), vectorised.
 
     Each element of ``stops`` is an integer array of length N (one entry per
     sortie).  The parcels of j₁ … j_m are all on board on the first leg and
     each is dropped at its customer, where the drone spends its service time.
+    ``speeds`` (N, legs) gives each leg's cruise ground speed [m/s]; NaN or
+    None keeps the leg's tabulated cruise time.
     """
     stops = [np.atleast_1d(np.asarray(s, dtype=int)) for s in stops]
     customers = stops[1:-1]
-    on_board = sum((problem.parcel_kg[c] for c in customers), np.zeros(stops[0].shape))
+    payloads = leg_payloads(problem, stops)
+    speeds = None if speeds is None else np.asarray(speeds, dtype=float).reshape(payloads.shape)
     parts = []
     for leg in range(len(stops) - 1):
-        parts.append(_leg_arrays(dtype, stops[leg], stops[leg + 1], on_board))
+        parts.append(_leg_arrays(dtype, stops[leg], stops[leg + 1], payloads[:, leg],
+                                 None if speeds is None else speeds[:, leg]))
         if leg < len(customers):
             n = stops[0].shape[0]
             parts.append((np.full((n, 1), K.SERVICE, np.int8), np.full((n, 1), float(dtype.service_time_s)),
                           np.zeros((n, 1)), np.zeros((n, 1)), np.zeros((n, 1))))
-            on_board = np.maximum(on_board - problem.parcel_kg[customers[leg]], 0.0)
     kind, duration, ground, vertical, load = (np.concatenate([p[i] for p in parts], axis=-1) for i in range(5))
     return FlightProfile(kind=np.ascontiguousarray(kind), duration_s=duration, ground_speed_m_s=ground,
                          vertical_speed_m_s=vertical, payload_kg=load)
 
 
-def endurance_s(problem: Problem, dtype: DroneType, stops: Sequence) -> np.ndarray:
+def endurance_s(problem: Problem, dtype: DroneType, stops: Sequence, speeds=None) -> np.ndarray:
     """Endurance window End [s] of each sortie through ``stops``; ``-inf`` where the energy is insufficient."""
-    profile = route_flight_profile(problem, dtype, stops)
+    profile = route_flight_profile(problem, dtype, stops, speeds)
     return dtype.model.max_duration_s(profile, dtype.battery)
 
 
-def flight_time_s(problem: Problem, dtype: DroneType, stops: Sequence) -> np.ndarray:
+def flight_time_s(problem: Problem, dtype: DroneType, stops: Sequence, speeds=None) -> np.ndarray:
     """Take-off to touchdown without waiting: Σ τ' over the legs + σ' per customer [s]."""
+    if speeds is not None:
+        return route_flight_profile(problem, dtype, stops, speeds).duration_s.sum(axis=-1)
     stops = [np.asarray(s, dtype=int) for s in stops]
     total = sum(dtype.time_s[stops[a], stops[a + 1]] for a in range(len(stops) - 1))
     return total + dtype.service_time_s * (len(stops) - 2)
 
 
-def energy_j(problem: Problem, dtype: DroneType, stops: Sequence, hover_s=0.0) -> np.ndarray:
+def energy_j(problem: Problem, dtype: DroneType, stops: Sequence, hover_s=0.0, speeds=None) -> np.ndarray:
     """Energy of each sortie [J] with ``hover_s`` of hovering (empty) before the last landing.
 
     NaN for limit models, which have no power.
     """
-    profile = route_flight_profile(problem, dtype, stops)
+    profile = route_flight_profile(problem, dtype, stops, speeds)
     model = dtype.model
     hover = model.hover_power_w(profile.final_payload_kg) * np.asarray(hover_s, dtype=float)
     return model.profile_energy_j(profile) + hover
-
-
-class SortieTable:
-    """Endurance windows and candidate masks of all single-customer sorties of one drone type.
-
-    ``end[i, j, k]`` is End(i, j, k) [s] and ``flight[i, j, k]`` the flight time
-    τ'(i, j) + σ' + τ'(j, k) [s]; computed once, vectorised over j and k for
-    each launch node i.  ``candidate[i, j, k]`` applies the structural rules of
-    ``docs/rules.md`` §"Sorties", capacity, eligibility and energy (End ≥ flight,
-    or the rule's own endurance test).
-    """
-
-    def __init__(self, problem: Problem, dtype: DroneType):
-        self.problem = problem
-        self.dtype = dtype
-        n = problem.parcel_kg.shape[0]
-        c1 = problem.end_depot
-        end = np.full((n, n, n), -np.inf)
-        jj, kk = np.meshgrid(np.arange(n), np.arange(n), indexing="ij")
-        for i in range(n - 1):
-            ii = np.full(jj.size, i)
-            end[i] = endurance_s(problem, dtype, [ii, jj.ravel(), kk.ravel()]).reshape(n, n)
-        self.end = end
-        t = dtype.time_s
-        self.flight = t[:, :, None] + dtype.service_time_s + t[None, :, :]
-        idx = np.arange(n)
-        structural = np.zeros((n, n, n), dtype=bool)
-        structural[: n - 1, 1:c1, 1:] = True          # i in 0..c, j customer, k in 1..c+1
-        structural[idx, idx, :] = False               # j != i
-        structural[idx, :, idx] = False               # k != i
-        structural[:, idx, idx] = False               # k != j
-        if not problem.rules.allow_depot_round_trip:
-            structural[0, :, c1] = False
-        servable = problem.drone_eligible & (problem.parcel_kg <= dtype.capacity_kg + 1e-12)
-        structural &= servable[None, :, None]
-        structural[:, 0, :] = False
-        structural[:, c1, :] = False
-        self.candidate = structural & self.energy_ok(self.end, self.flight, problem.rules.endurance_window)
-
-    def energy_ok(self, end, flight, window) -> np.ndarray:
-        """Whether the endurance window admits the flight under the rules' endurance test."""
-        if window == "flight_plus_recovery":
-            return end >= flight + self.dtype.recovery_time_s - 1e-9
-        if window == "launch_to_recovery_end":
-            launch = np.full(end.shape[0], self.dtype.launch_time_s)
-            return end >= flight + launch[:, None, None] + self.dtype.recovery_time_s - 1e-9
-        return end >= flight - 1e-9
-
-
-_TABLES: dict[tuple[int, int], SortieTable] = {}
-
-
-def sortie_table(problem: Problem, dtype: DroneType) -> SortieTable:
-    """The (cached) :class:`SortieTable` of ``dtype`` in ``problem``."""
-    key = (id(problem), id(dtype))
-    table = _TABLES.get(key)
-    if table is None or table.problem is not problem or table.dtype is not dtype:
-        if len(_TABLES) > 32:
-            _TABLES.clear()
-        table = _TABLES[key] = SortieTable(problem, dtype)
-    return table

@@ -34,7 +34,7 @@ import numpy as np
 from ortools.sat.python import cp_model
 
 from truckdrone.routing.problem import Problem
-from truckdrone.routing.sorties import sortie_table
+from truckdrone.routing.sortie_table import sortie_table
 
 SCALE = 1000
 """Times enter CP-SAT in ms, rounded down."""

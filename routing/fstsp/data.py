@@ -1,6 +1,6 @@
 """Arrays the FSTSP/mFSTSP search reads in its hot loops, computed once per problem.
 
-Per drone: the sortie table of its type (:class:`routing.sorties.SortieTable`:
+Per drone: the sortie table of its type (:class:`routing.sortie_table.SortieTable`:
 endurance window ``End[i, j, k]``, flight time ``τ'(i,j) + σ' + τ'(j,k)`` and
 the candidate mask, which applies the structural rules, capacity and energy),
 launch durations per node and the recovery duration.  Times in s.
@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from truckdrone.routing.problem import Problem
-from truckdrone.routing.sorties import SortieTable, sortie_table
+from truckdrone.routing.sortie_table import SortieTable, sortie_table
 
 
 @dataclass(frozen=True, eq=False)

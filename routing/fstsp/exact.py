@@ -62,7 +62,7 @@ def solve_exact(problem: Problem, time_limit_s: float = 60.0, warm_start=None,
     ----------
     problem : Problem
         Any rules of :class:`routing.problem.Rules`, any drone energy model
-        (sortie feasibility comes from :func:`routing.sorties.sortie_table`).
+        (sortie feasibility comes from :func:`routing.sortie_table.sortie_table`).
     time_limit_s : float
         Wall-time limit of the whole call [s].
     warm_start : Solution or Result, optional

@@ -37,7 +37,7 @@ import numpy as np
 
 from truckdrone.routing.problem import Problem
 from truckdrone.routing.solution import Solution, Sortie
-from truckdrone.routing.sorties import sortie_table
+from truckdrone.routing.sortie_table import sortie_table
 
 DP_MAX_CUSTOMERS = 12
 """Largest number of customers the dynamic programme takes on."""

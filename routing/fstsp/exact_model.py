@@ -5,7 +5,7 @@ Decisions
 * ``arc[a, b]``: the truck drives a → b; an ``AddCircuit`` over nodes 0..c+1
   with the fixed arc c+1 → 0 and a self-loop on every customer the truck skips;
 * ``x[t, i, j, k]``: a drone of type ``t`` flies the sortie i → j → k, one
-  variable per candidate of the type's :class:`routing.sorties.SortieTable`
+  variable per candidate of the type's :class:`routing.sortie_table.SortieTable`
   (energy feasibility is settled there, before the search, for any energy
   model).  Drones of one type are interchangeable, so the model does not name
   them; a cumulative constraint of capacity "number of drones of the type"
@@ -66,7 +66,7 @@ from ortools.sat.python import cp_model
 
 from truckdrone.energy.errors import InputError
 from truckdrone.routing.problem import DroneType, Problem
-from truckdrone.routing.sorties import sortie_table
+from truckdrone.routing.sortie_table import sortie_table
 
 _EPS = 1e-7
 """Guard of the floor/ceil roundings against binary noise, in units."""

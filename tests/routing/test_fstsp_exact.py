@@ -22,7 +22,7 @@ from truckdrone.routing.fstsp.exact import solve_exact
 from truckdrone.routing.fstsp.exact_tsp import chain_lower_bound, truck_only_tour
 from truckdrone.routing.problem import Problem, Rules
 from truckdrone.routing.solution import Solution, Sortie
-from truckdrone.routing.sorties import sortie_table
+from truckdrone.routing.sortie_table import sortie_table
 from tests.fstsp_instances import random_problem
 
 RULES = {

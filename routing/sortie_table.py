@@ -1,0 +1,97 @@
+"""The table of every single-customer sortie of a drone type: endurance windows, flight times, candidates.
+
+``SortieTable(problem, dtype)`` evaluates every (i, j, k) once, vectorised over
+j and k for each launch node i, with the energy functions of
+:mod:`routing.sorties` at the leg speeds of the type's speed policy
+(:mod:`routing.speeds`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from truckdrone.routing.problem import DroneType, Problem
+from truckdrone.routing.sorties import endurance_s, flight_time_s
+from truckdrone.routing.speeds import SortieSpeeds, policy_speeds
+
+
+class SortieTable:
+    """Endurance windows and candidate masks of all single-customer sorties of one drone type.
+
+    ``end[i, j, k]`` is End(i, j, k) [s] and ``flight[i, j, k]`` the flight time
+    τ'(i, j) + σ' + τ'(j, k) [s]; computed once, vectorised over j and k for
+    each launch node i.  Under a speed policy (:class:`routing.problem.Speeds`)
+    the legs fly at the policy's speeds; under a chosen one (``variable``,
+    ``endurance``) ``flight`` is the shortest flight and ``end`` the longest
+    window the battery allows at any speeds (:class:`routing.speeds.SortieSpeeds`).  ``candidate[i, j, k]`` applies the structural rules of
+    ``docs/rules.md`` §"Sorties", capacity, eligibility and energy (End ≥ flight,
+    or the rule's own endurance test).
+    """
+
+    def __init__(self, problem: Problem, dtype: DroneType):
+        self.problem = problem
+        self.dtype = dtype
+        n = problem.parcel_kg.shape[0]
+        c1 = problem.end_depot
+        idx = np.arange(n)
+        structural = np.zeros((n, n, n), dtype=bool)
+        structural[: n - 1, 1:c1, 1:] = True          # i in 0..c, j customer, k in 1..c+1
+        structural[idx, idx, :] = False               # j != i
+        structural[idx, :, idx] = False               # k != i
+        structural[:, idx, idx] = False               # k != j
+        if not problem.rules.allow_depot_round_trip:
+            structural[0, :, c1] = False
+        servable = problem.drone_eligible & (problem.parcel_kg <= dtype.capacity_kg + 1e-12)
+        structural &= servable[None, :, None]
+        structural[:, 0, :] = False
+        structural[:, c1, :] = False
+        end = np.full((n, n, n), -np.inf)
+        jj, kk = np.meshgrid(np.arange(n), np.arange(n), indexing="ij")
+        policy = dtype.speeds.policy if dtype.speeds is not None else None
+        if policy in ("variable", "endurance"):
+            flight = np.full((n, n, n), np.inf)
+            for i in range(n - 1):
+                j, k = np.nonzero(structural[i])
+                if j.size:
+                    frontier = SortieSpeeds(problem, dtype, [np.full(j.size, i), j, k])
+                    flight[i, j, k] = frontier.flight_s
+                    end[i, j, k] = frontier.window_s
+        elif policy is not None:
+            flight = np.full((n, n, n), np.inf)
+            for i in range(n - 1):
+                stops = [np.full(jj.size, i), jj.ravel(), kk.ravel()]
+                speeds = policy_speeds(problem, dtype, stops)
+                end[i] = endurance_s(problem, dtype, stops, speeds).reshape(n, n)
+                flight[i] = flight_time_s(problem, dtype, stops, speeds).reshape(n, n)
+        else:
+            for i in range(n - 1):
+                ii = np.full(jj.size, i)
+                end[i] = endurance_s(problem, dtype, [ii, jj.ravel(), kk.ravel()]).reshape(n, n)
+            t = dtype.time_s
+            flight = t[:, :, None] + dtype.service_time_s + t[None, :, :]
+        self.end = end
+        self.flight = flight
+        self.candidate = structural & self.energy_ok(self.end, self.flight, problem.rules.endurance_window)
+
+    def energy_ok(self, end, flight, window) -> np.ndarray:
+        """Whether the endurance window admits the flight under the rules' endurance test."""
+        if window == "flight_plus_recovery":
+            return end >= flight + self.dtype.recovery_time_s - 1e-9
+        if window == "launch_to_recovery_end":
+            launch = np.full(end.shape[0], self.dtype.launch_time_s)
+            return end >= flight + launch[:, None, None] + self.dtype.recovery_time_s - 1e-9
+        return end >= flight - 1e-9
+
+
+_TABLES: dict[tuple[int, int], SortieTable] = {}
+
+
+def sortie_table(problem: Problem, dtype: DroneType) -> SortieTable:
+    """The (cached) :class:`SortieTable` of ``dtype`` in ``problem``."""
+    key = (id(problem), id(dtype))
+    table = _TABLES.get(key)
+    if table is None or table.problem is not problem or table.dtype is not dtype:
+        if len(_TABLES) > 32:
+            _TABLES.clear()
+        table = _TABLES[key] = SortieTable(problem, dtype)
+    return table
