@@ -28,7 +28,7 @@ from truckdrone.instances import read_problem, read_solution, write_solution
 from truckdrone.routing.evaluate import evaluate
 from truckdrone.routing.html_report import report
 from truckdrone.routing.model import Model
-from truckdrone.routing.problem import DroneType, Problem, Rules, Uav
+from truckdrone.routing.problem import DroneType, Problem, Rules, Speeds, Uav
 from truckdrone.routing.result import Result
 from truckdrone.routing.solution import Evaluation, Solution, Sortie, Trip
 from truckdrone.routing.solve import solve
@@ -41,6 +41,6 @@ except PackageNotFoundError:  # a source tree that was never installed
 
 __all__ = [
     "DroneType", "Evaluation", "FormatError", "InputError", "MaxIterations", "MaxRuntime", "Model", "NoImprovement",
-    "Problem", "Result", "Rules", "Solution", "SolutionError", "Sortie", "SpecError", "Trip", "TruckdroneError", "Uav",
+    "Problem", "Result", "Rules", "Solution", "SolutionError", "Sortie", "SpecError", "Speeds", "Trip", "TruckdroneError", "Uav",
     "__version__", "evaluate", "get_model", "model_names", "preset", "preset_names", "read_problem", "read_solution", "report", "solve", "write_solution",
 ]

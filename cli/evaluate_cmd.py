@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from truckdrone.cli.loading import FORMATS, load_problem, load_solution, solution_problem_options
+from truckdrone.cli.loading import FORMATS, add_speeds_arg, load_problem, load_solution, solution_problem_options
 from truckdrone.cli.output import add_no_clobber, check_outputs, check_png, write_figures
 from truckdrone.routing.evaluate import evaluate
 from truckdrone.routing.report import schedule_text, summary
@@ -18,6 +18,7 @@ def _common(q) -> None:
     q.add_argument("--energy", default=None, help="energy model (default: mfstsp-nonlinear for mFSTSP folders)")
     q.add_argument("--endurance-min", type=float, default=None, help="Murray & Chu instances: drone endurance [min]")
     q.add_argument("--rules", default=None, choices=["mc", "fm", "po"], help="Murray & Chu rule reading")
+    add_speeds_arg(q)
     q.add_argument("--problem", dest="problem_kind", default=None, choices=["multitrip"],
                    help="multitrip: read a Murray & Raj folder as a drone-only problem (as solve --problem multitrip)")
     q.add_argument("--json", action="store_true")
@@ -50,7 +51,7 @@ def _problem_for(args, solution_path: Path):
     vehicles = vehicles or implied.get("vehicles")
     drones = drones or implied.get("n_uavs")
     return load_problem(args.problem, args.format, vehicles, drones, args.energy, args.endurance_min, args.rules,
-                        drones_only=args.problem_kind == "multitrip")
+                        drones_only=args.problem_kind == "multitrip", speeds=args.speeds)
 
 
 def cmd_evaluate(args):

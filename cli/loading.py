@@ -6,6 +6,7 @@ from pathlib import Path
 
 from truckdrone import instances
 from truckdrone.energy.errors import InputError
+from truckdrone.routing.problem import SPEED_POLICIES
 
 FORMATS = ("auto", *instances.PROBLEM_FORMATS)
 MULTITRIP_FORMATS = ("multitrip-json", "cheng", "mfstsp-multitrip")
@@ -18,13 +19,32 @@ def vehicles_arg(value):
     return int(value) if str(value).isdigit() else Path(value)
 
 
+def add_speeds_arg(q) -> None:
+    """``--speeds POLICY``: how the carried drones' leg speeds are set (``docs/speeds.md``)."""
+    q.add_argument("--speeds", default=None, choices=SPEED_POLICIES,
+                   help="leg speeds of drones whose speeds are decisions (e.g. --format mfstsp-vds): their maximum, "
+                        "the maximum-range speed of the leg's payload, chosen by the planner (variable), or its "
+                        "timing flown as slowly as the windows allow (endurance); default: the problem's")
+
+
 def load_problem(path, fmt: str = "auto", vehicles=None, drones=None, energy=None, endurance_min=None,
-                 rules=None, drones_only: bool = False):
+                 rules=None, drones_only: bool = False, speeds: str | None = None):
     """Read a problem with the options the command line gives; ``fmt`` as ``--format``.
 
     ``drones_only`` (``--problem multitrip``) reads a Murray & Raj folder as a
     drone-only problem; Cheng and multi-trip JSON files are drone-only anyway.
+    ``speeds`` (``--speeds``) sets the speed policy of every carried drone type.
     """
+    problem = _read(path, fmt, vehicles, drones, energy, endurance_min, rules, drones_only)
+    if speeds is None:
+        return problem
+    if not problem.carried or any(u.type.speeds is None for u in problem.carried):
+        raise InputError(f"--speeds {speeds}: the problem's carried drones have no speed bounds (their legs take "
+                         "tabulated times); read speed-bounded drones, e.g. --format mfstsp-vds")
+    return problem.with_speed_policy(speeds)
+
+
+def _read(path, fmt, vehicles, drones, energy, endurance_min, rules, drones_only):
     if fmt not in FORMATS:
         raise InputError(f"--format: unknown format {fmt!r}; use one of {', '.join(FORMATS)}")
     if drones is not None and drones < 1:

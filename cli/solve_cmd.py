@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 
-from truckdrone.cli.loading import FORMATS, load_problem
+from truckdrone.cli.loading import FORMATS, add_speeds_arg, load_problem
 from truckdrone.cli.output import add_no_clobber, check_outputs, check_png, write_figures
 from truckdrone.energy.errors import InputError
 from truckdrone.instances import write_solution
@@ -31,6 +31,7 @@ def add_parser(sub) -> None:
     q.add_argument("--energy", default=None, help="energy model name (truckdrone energy models)")
     q.add_argument("--endurance-min", type=float, default=None, help="Murray & Chu instances: endurance [min] (20 or 40)")
     q.add_argument("--rules", default=None, choices=["mc", "fm", "po"], help="Murray & Chu rule reading (default mc)")
+    add_speeds_arg(q)
     q.add_argument("--method", default="heuristic", choices=["heuristic", "exact"],
                    help="heuristic search, or exact (proves optimality where the time allows)")
     q.add_argument("--time-limit", type=float, default=None, metavar="S",
@@ -122,7 +123,8 @@ def cmd_solve(args):
                    "--html": args.html})
     check_png(args.plot)
     problem = load_problem(args.problem, args.format, args.vehicles, args.drones, args.energy,
-                           args.endurance_min, args.rules, drones_only=args.problem_kind == "multitrip")
+                           args.endurance_min, args.rules, drones_only=args.problem_kind == "multitrip",
+                           speeds=args.speeds)
     if args.objective is not None:
         problem = with_objective(problem, args.objective)
     if args.problem_kind == "fstsp" and len(problem.uavs) != 1:
@@ -178,7 +180,8 @@ def _solve_and_write(args, problem, interrupt: Interrupt):
         **{k: v for k, v in summary(problem, solution, ev).items() if k != "makespan_s"},
         "objectives": {k: _num(v) for k, v in ev.objectives.items()},
         "truck_route": list(solution.truck_route),
-        "sorties": [{"drone": s.drone, "launch": s.launch, "customers": list(s.customers), "recovery": s.recovery}
+        "sorties": [{"drone": s.drone, "launch": s.launch, "customers": list(s.customers), "recovery": s.recovery,
+                     **({} if s.speeds_m_s is None else {"speeds_m_s": list(s.speeds_m_s)})}
                     for s in solution.sorties],
         "trips": [{"drone": t.drone, "customers": list(t.customers), "start_s": t.start_s, "end_s": t.end_s,
                    "energy_j": _num(t.energy_j), "payload_kg": t.payload_kg, "flight_s": t.flight_s}

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 import typing
-from dataclasses import fields
+from dataclasses import fields, replace
 from pathlib import Path
 
 import numpy as np
@@ -25,7 +25,7 @@ from truckdrone.instances.jsoncheck import Checker, load_json
 from truckdrone.routing.legs import with_end_depot
 from truckdrone.instances.model_spec import make_model, model_parameters, model_spec
 from truckdrone.routing.legs import METRICS, distance_m, drone_legs, truck_times_s
-from truckdrone.routing.problem import DroneType, Problem, Rules, Uav
+from truckdrone.routing.problem import SPEED_POLICIES, DroneType, Problem, Rules, Speeds, Uav
 
 __all__ = ["PROBLEM_FORMAT", "VERSION", "make_model", "model_spec", "override_fleet", "problem_from_dict",
            "problem_to_dict", "read_problem", "write_problem",
@@ -86,8 +86,7 @@ def write_solution_json(path, problem: Problem | None, solution, evaluation=None
 
 
 def _retype(t: DroneType, model) -> DroneType:
-    return DroneType(t.name, model, t.battery, t.capacity_kg, t.launch_time_s, t.recovery_time_s,
-                     t.service_time_s, t.takeoff_s, t.cruise_s, t.landing_s, t.distance_m)
+    return replace(t, model=model)
 
 
 def problem_from_dict(doc, path="<memory>") -> Problem:
@@ -218,7 +217,7 @@ def _drone_types(ck: Checker, value, coords, system: str, n: int) -> dict[str, D
         key = f"drone_types[{k}]"
         ck.object(t, key, required=("name", "energy_model"),
                   optional=("preset", "drone", "battery", "environment", "capacity_kg", "launch_time_s",
-                            "recovery_time_s", "service_time_s", "travel"))
+                            "recovery_time_s", "service_time_s", "travel", "speeds"))
         name = ck.string(t["name"], f"{key}.name")
         if name in types:
             ck.fail(f"{key}.name", f"duplicate drone type name {name!r}")
@@ -250,10 +249,24 @@ def _drone_types(ck: Checker, value, coords, system: str, n: int) -> dict[str, D
                                                                   "service_time_s")]
         legs = _drone_travel(ck, t.get("travel", "coordinates"), f"{key}.travel", drone, coords, system, n)
         try:
-            types[name] = DroneType(name, model, battery, capacity, *times, *legs)
+            types[name] = DroneType(name, model, battery, capacity, *times, *legs,
+                                    speeds=_speeds(ck, t["speeds"], f"{key}.speeds") if "speeds" in t else None)
         except SpecError as exc:
             ck.fail(f"{key}.{exc.field}", str(exc).split(": ", 1)[-1])
     return types
+
+
+def _speeds(ck: Checker, value, key: str) -> Speeds:
+    ck.object(value, key, required=("min_m_s", "max_m_s"), optional=("policy",))
+    policy = ck.string(value.get("policy", "maximum"), f"{key}.policy")
+    if policy not in SPEED_POLICIES:
+        ck.fail(f"{key}.policy", f"unknown speed policy {policy!r}; known: {', '.join(SPEED_POLICIES)}")
+    low = ck.number(value["min_m_s"], f"{key}.min_m_s", positive=True)
+    high = ck.number(value["max_m_s"], f"{key}.max_m_s", positive=True)
+    try:
+        return Speeds(low, high, policy)
+    except SpecError as exc:
+        ck.fail(f"{key}.{exc.field.split('.')[-1]}", str(exc).split(": ", 1)[-1])
 
 
 def _energy_model(ck: Checker, value, key: str, drone: Drone, env: Environment):

@@ -79,12 +79,19 @@ def solution_from_dict(doc, path="<memory>") -> JsonSolution:
     sorties = []
     for k, s in enumerate(ck.list(doc.get("sorties", []), "sorties")):
         key = f"sorties[{k}]"
-        ck.object(s, key, required=("drone", "launch", "customers", "recovery"))
+        ck.object(s, key, required=("drone", "launch", "customers", "recovery"), optional=("speeds_m_s",))
         customers = [ck.integer(c, f"{key}.customers[{m}]", minimum=0)
                      for m, c in enumerate(ck.list(s["customers"], f"{key}.customers", min_len=1))]
+        speeds = None
+        if "speeds_m_s" in s:
+            legs = len(customers) + 1
+            speeds = tuple(ck.number(v, f"{key}.speeds_m_s[{m}]", positive=True)
+                           for m, v in enumerate(ck.list(s["speeds_m_s"], f"{key}.speeds_m_s", min_len=legs)))
+            if len(speeds) != legs:
+                ck.fail(f"{key}.speeds_m_s", f"needs one speed per leg ({legs}), got {len(speeds)}")
         sorties.append(Sortie(ck.integer(s["drone"], f"{key}.drone", minimum=0),
                               ck.integer(s["launch"], f"{key}.launch", minimum=0), tuple(customers),
-                              ck.integer(s["recovery"], f"{key}.recovery", minimum=0)))
+                              ck.integer(s["recovery"], f"{key}.recovery", minimum=0), speeds))
     orders = {}
     for node, ops in ck.object(doc.get("operation_order", {}), "operation_order",
                                optional=doc.get("operation_order", {}) or ()).items():
@@ -154,7 +161,8 @@ def solution_to_dict(solution: Solution, problem: Problem | None = None,
     if problem is not None:
         doc["problem"] = problem.name
     doc["truck_route"] = list(solution.truck_route)
-    doc["sorties"] = [{"drone": s.drone, "launch": s.launch, "customers": list(s.customers), "recovery": s.recovery}
+    doc["sorties"] = [{"drone": s.drone, "launch": s.launch, "customers": list(s.customers), "recovery": s.recovery,
+                       **({} if s.speeds_m_s is None else {"speeds_m_s": list(s.speeds_m_s)})}
                       for s in solution.sorties]
     if solution.operation_order:
         doc["operation_order"] = {str(n): list(ops) for n, ops in solution.operation_order.items()}

@@ -129,6 +129,8 @@ def _type_doc(t: DroneType, name: str, coords, system: str) -> dict:
     doc["launch_time_s"] = float(t.launch_time_s)
     doc["recovery_time_s"] = float(t.recovery_time_s)
     doc["service_time_s"] = float(t.service_time_s)
+    if t.speeds is not None:
+        doc["speeds"] = {"min_m_s": t.speeds.min_m_s, "max_m_s": t.speeds.max_m_s, "policy": t.speeds.policy}
     legs = (t.takeoff_s, t.cruise_s, t.landing_s, t.distance_m)
     if coords is not None:
         computed = [with_end_depot(m) for m in drone_legs(coords, drone, system)]

@@ -27,7 +27,7 @@ import numpy as np
 from truckdrone.energy import Battery, Drone, Environment, get_model, preset
 from truckdrone.energy.errors import InputError, SpecError
 from truckdrone.routing.legs import METRICS, distance_m, drone_legs, truck_times_s, with_end_depot
-from truckdrone.routing.problem import ENERGY_COST_PER_KWH, DroneMode, DroneType, Problem, Rules, Uav
+from truckdrone.routing.problem import ENERGY_COST_PER_KWH, DroneMode, DroneType, Problem, Rules, Speeds, Uav
 from truckdrone.routing.result import Result
 from truckdrone.routing.solve import solve
 from truckdrone.routing.stop import StoppingCriterion
@@ -149,7 +149,7 @@ class Model:
                        environment: Environment | None = None, name: str | None = None,
                        capacity_kg: float | None = None, launch_time_s: float = 0.0, recovery_time_s: float = 0.0,
                        service_time_s: float = 0.0, turnaround_s: float = 0.0, max_parcels: int | None = None,
-                       service_mode: str = "ground", **energy_params) -> None:
+                       service_mode: str = "ground", speeds: Speeds | None = None, **energy_params) -> None:
         """``count`` drones of one type.
 
         Parameters
@@ -177,6 +177,9 @@ class Model:
             Most parcels on one flight (default: one for carried drones, no limit for based ones).
         service_mode : {"ground", "hover"}
             How a based drone waits at a customer.
+        speeds : Speeds, optional
+            Carried drones: bounds [m/s] and policy of each sortie leg's cruise
+            speed (``docs/speeds.md``); default: legs at the drone's cruise speed.
         """
         if isinstance(drone, str):
             p = preset(drone)
@@ -192,7 +195,8 @@ class Model:
         times = {"capacity_kg": spec.max_payload_kg if capacity_kg is None else capacity_kg,
                  "launch_time_s": launch_time_s, "recovery_time_s": recovery_time_s,
                  "service_time_s": service_time_s, "turnaround_s": turnaround_s,
-                 "max_parcels": max_parcels or (1 if mode == "carried" else 1_000_000), "service_mode": service_mode}
+                 "max_parcels": max_parcels or (1 if mode == "carried" else 1_000_000), "service_mode": service_mode,
+                 "speeds": speeds}
         label = name or f"{spec.name}-{len(self._fleet) + 1}"
         self._fleet.append(_Fleet(label, spec, env, batt, energy, dict(energy_params), count, mode, times))
 

@@ -36,8 +36,10 @@ def schedule_text(problem: Problem, evaluation: Evaluation) -> str:
     for t in sch.sorties:
         s = t.sortie
         energy = "" if t.energy_j != t.energy_j else f", energy {t.energy_j / 3600:.2f} Wh"
+        speeds = "/".join(f"{v:.2f}" for v in t.speeds_m_s)
         lines.append(f"sortie drone {s.drone} {s.launch} -> {','.join(map(str, s.customers))} -> {s.recovery}: "
-                     f"hover {t.hover_s:.1f} s, window {t.endurance_s:.1f} s, slack {t.slack_s:.1f} s{energy}")
+                     f"speeds {speeds} m/s, hover {t.hover_s:.1f} s, window {t.endurance_s:.1f} s, "
+                     f"slack {t.slack_s:.1f} s{energy}")
     for t in evaluation.trips:
         energy = "" if t.energy_j != t.energy_j else f", energy {t.energy_j / 3600:.2f} Wh"
         lines.append(f"trip drone {t.drone} 0 -> {','.join(map(str, t.customers))} -> 0: "

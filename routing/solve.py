@@ -16,6 +16,7 @@ Every returned plan is re-checked by :func:`truckdrone.routing.evaluate.evaluate
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 from truckdrone.energy.errors import InputError
 from truckdrone.routing import pdstsp
@@ -72,6 +73,13 @@ def solve(problem: Problem, stop: StoppingCriterion | None = None, method: str =
     needs_clock = method == "exact" or not problem.has_truck
     if needs_clock and not math.isfinite(clock):
         raise InputError(f"stop: method {method} on this problem needs a time limit, e.g. MaxRuntime(30)")
+    result = _dispatch(problem, stop, method, seed, initial, progress, clock)
+    if any(u.type.speeds is not None for u in problem.carried):
+        result = _name_speeds(problem, result)
+    return result
+
+
+def _dispatch(problem, stop, method, seed, initial, progress, clock) -> Result:
     kind = problem.kind
     if kind == "multitrip":
         return _solve_based(problem, method, clock, seed)
@@ -84,6 +92,24 @@ def solve(problem: Problem, stop: StoppingCriterion | None = None, method: str =
     if giant_tour_fits(problem):
         return solve_tspd(problem, stop=stop, seed=seed, initial=initial, progress=progress)
     return solve_truck(problem, stop=stop, seed=seed, initial=initial, progress=progress)
+
+
+def _name_speeds(problem: Problem, result: Result) -> Result:
+    """The plan with every sortie's leg speeds written out as its evaluation flew them, re-evaluated.
+
+    Under a chosen speed policy the evaluator picks the speeds of a sortie
+    that names none (:class:`routing.speeds.SortieSpeeds`); the returned plan
+    names them, so that it is re-checked at fixed speeds.
+    """
+    ev = result.evaluation
+    if result.solution is None or ev is None or ev.schedule is None:
+        return result
+    flown = {t.sortie: t.speeds_m_s for t in ev.schedule.sorties}
+    sorties = tuple(s if s.speeds_m_s is not None else s.with_speeds(flown[s]) for s in result.solution.sorties)
+    solution = replace(result.solution, sorties=sorties, operation_order=dict(ev.operation_order))
+    named = evaluate(problem, solution)
+    status = result.status if named.feasible else "infeasible"
+    return replace(result, solution=solution, evaluation=named, status=status, objective_s=named.makespan_s)
 
 
 def giant_tour_fits(problem: Problem) -> bool:

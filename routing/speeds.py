@@ -203,7 +203,7 @@ class SortieSpeeds:
         cruise, energy, speeds = self._at(marg, np.repeat(row, marg.size))
         spare = window_s - self.fixed_s[k] - cruise
         total = energy + self.hover_w[k] * np.maximum(spare, 0.0)
-        ok = (spare >= -1e-9) & (total <= self.budget_j)
+        ok = (spare >= -1e-9) & (total <= self.budget_j * (1 + 1e-12))
         if not ok.any():
             return tuple(float(v) for v in self._at(self._fast[row], row)[2][0])
         cand = np.flatnonzero(ok)

@@ -63,6 +63,8 @@ def split_applies(problem: Problem) -> str | None:
     if not carried:
         return "the problem has no carried drone"
     dtype = carried[0].type
+    if dtype.speeds is not None:
+        return "the drone's leg speeds are decisions (the split times tabulated legs)"
     handling = dtype.launch_time_s > 0 or dtype.recovery_time_s > 0 or (rules.depot_launch_time_s or 0) > 0
     if not rules.require_truck_at_depot:
         return "the rules let drones land at the end depot without the truck"
