@@ -69,8 +69,8 @@ def _read(path, fmt, vehicles, drones, energy, endurance_min, rules, drones_only
         if fmt == "mfstsp-multitrip":
             options["vehicles"] = vehicles_arg(vehicles) or 101
         return instances.read_problem(path, fmt, **options)
-    if fmt == "mfstsp":
-        return instances.read_problem(path, "mfstsp", vehicles=vehicles_arg(vehicles), n_uavs=drones, energy=energy)
+    if fmt in ("mfstsp", "mfstsp-vds"):
+        return instances.read_problem(path, fmt, vehicles=vehicles_arg(vehicles), n_uavs=drones, energy=energy)
     for flag, value in (("--vehicles", vehicles),):
         if value is not None:
             raise InputError(f"{flag} applies to Murray & Raj problem folders only")

@@ -12,7 +12,10 @@
 * ``multitrip-json`` — truckdrone's drone-only JSON (:mod:`instances.multitrip_json`);
 * ``cheng`` — a Cheng, Adulyasak & Rousseau (2020) Set A file (:mod:`instances.cheng`);
 * ``mfstsp-multitrip`` — a Murray & Raj folder read as a drone-only problem
-  (:mod:`instances.mfstsp_multitrip`; never detected, always asked for).
+  (:mod:`instances.mfstsp_multitrip`; never detected, always asked for);
+* ``mfstsp-vds`` — a Raj & Murray (2020) folder whose UAV speeds are decisions
+  (:mod:`instances.mfstsp_vds`; never detected, always asked for), and their
+  ``tbl_solutions_<type>_<n>_<policy>.csv`` files (:mod:`instances.mfstsp_solution`).
 
 Every reader returns a :class:`~truckdrone.routing.problem.Problem`.
 """
@@ -28,15 +31,17 @@ from truckdrone.energy.errors import FormatError
 from truckdrone.routing.problem import Problem
 from truckdrone.routing.solution import Solution
 
-PROBLEM_FORMATS = ("mfstsp", "murray-chu", "json", "agatz", "multitrip-json", "cheng", "mfstsp-multitrip")
+PROBLEM_FORMATS = ("mfstsp", "murray-chu", "json", "agatz", "multitrip-json", "cheng", "mfstsp-multitrip",
+                   "mfstsp-vds")
 EXAMPLES = Path(__file__).resolve().parent / "examples"
 
 
 def _readers():
-    from truckdrone.instances import agatz, cheng, json_format, mfstsp, mfstsp_multitrip, multitrip_json, murray_chu
+    from truckdrone.instances import (agatz, cheng, json_format, mfstsp, mfstsp_multitrip, mfstsp_vds, multitrip_json,
+                                      murray_chu)
     return {"mfstsp": mfstsp.read_problem, "murray-chu": murray_chu.read_problem, "json": json_format.read_problem,
             "agatz": agatz.read_problem, "multitrip-json": multitrip_json.read_problem, "cheng": cheng.read_problem,
-            "mfstsp-multitrip": mfstsp_multitrip.read_problem}
+            "mfstsp-multitrip": mfstsp_multitrip.read_problem, "mfstsp-vds": mfstsp_vds.read_problem}
 
 
 def detect_format(path) -> str:
@@ -96,7 +101,8 @@ def read_problem(path, format: str = "auto", **options) -> Problem:
     **options
         Passed to the format's reader (options set to None are dropped):
         ``mfstsp`` — ``vehicles``, ``n_uavs``, ``energy``, ``require_truck_at_depot``,
-        ``require_driver``, ``battery``; ``murray-chu`` — ``endurance_min``,
+        ``require_driver``, ``battery``; ``mfstsp-vds`` — ``vehicles``, ``n_uavs``,
+        ``speeds``, ``min_speed_m_s``, ``energy``, ``battery``; ``murray-chu`` — ``endurance_min``,
         ``rules``, ``energy``, ``energy_params``, ``launch_time_s``,
         ``recovery_time_s``; ``json`` — ``energy``, ``energy_params``; ``agatz`` —
         ``n_drones``, ``energy``, ``energy_params``.
@@ -121,7 +127,7 @@ class SolutionRecord:
     Attributes
     ----------
     path : Path
-    format : {"json", "mfstsp", "agatz"}
+    format : {"json", "mfstsp", "mfstsp-vds", "agatz"}
     problem_name : str or None
         The problem the file says it solves.
     solution : Solution
@@ -133,7 +139,9 @@ class SolutionRecord:
     problem_options : dict
         Options of :func:`read_problem` the file implies: for a Murray & Raj
         file ``vehicles``, ``n_uavs``, ``energy``, ``require_truck_at_depot``
-        and ``require_driver`` from its header; empty for JSON.
+        and ``require_driver`` from its header; for an mFSTSP-VDS file
+        (problem format ``mfstsp-vds``) ``vehicles``, ``n_uavs`` and ``speeds``
+        (its ``UAVSpeedType``); empty for JSON.
     """
 
     path: Path
@@ -165,7 +173,11 @@ def detect_solution_format(path) -> str:
 
 
 def read_solution(path, problem: Problem | None = None) -> SolutionRecord:
-    """Read a solution file (ours, Murray & Raj's or Agatz's); with ``problem``, check the nodes and drones it names."""
+    """Read a solution file (ours, Murray & Raj's or Agatz's); with ``problem``, check the nodes and drones it names.
+
+    The leg speeds of an mFSTSP-VDS file are computed against ``problem``
+    (leg length over cruise time); without a problem its sorties name none.
+    """
     fmt = detect_solution_format(path)
     if fmt == "agatz":
         from truckdrone.instances import agatz
@@ -175,13 +187,19 @@ def read_solution(path, problem: Problem | None = None) -> SolutionRecord:
         from truckdrone.instances.json_solution import read_solution as read_json
         s = read_json(path, problem)
         return SolutionRecord(Path(path), "json", s.problem_name, s.solution, s.objective_s, s.feasible)
-    from truckdrone.instances.mfstsp_solution import check_against_problem, read_solution as read_mfstsp
+    from truckdrone.instances.mfstsp_solution import (check_against_problem, read_solution as read_mfstsp,
+                                                      solution_with_speeds)
     s = read_mfstsp(path)
+    solution = s.solution
     if problem is not None:
         check_against_problem(s, problem)
+        solution = solution_with_speeds(s, problem)
+    if s.speed_policy is not None:
+        options = {"vehicles": s.vehicle_file, "n_uavs": s.n_uavs, "speeds": s.speed_policy}
+        return SolutionRecord(Path(path), "mfstsp-vds", s.problem_name, solution, s.objective_s, None, options)
     options = {"vehicles": s.vehicle_file, "n_uavs": s.n_uavs, "energy": s.energy_model,
                "require_truck_at_depot": s.require_truck_at_depot, "require_driver": s.require_driver}
-    return SolutionRecord(Path(path), "mfstsp", s.problem_name, s.solution, s.objective_s, None, options)
+    return SolutionRecord(Path(path), "mfstsp", s.problem_name, solution, s.objective_s, None, options)
 
 
 def example_names() -> list[str]:

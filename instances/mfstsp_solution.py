@@ -1,17 +1,24 @@
-"""Murray & Raj's ``tbl_solutions_<vehicle>_<numUAVs>_<IP|Heuristic>.csv`` files: read and write.
+"""Murray & Raj's ``tbl_solutions_*.csv`` files (mFSTSP and mFSTSP-VDS): read and write.
 
-Layout in ``docs/formats.md`` §"Murray & Raj solution files".  Reading extracts only the decisions:
-the route (the ``Travel from node i to node j`` rows), the sorties (``Prepare
-to launch`` → ``Serving UAV customer`` → ``Recovered …``) and the order of the
-truck's operations at each stop.  Writing produces the same layout from an
-evaluated schedule, one row per activity, so that tools written for their
-archive can read our plans.
+Layouts in ``docs/formats.md`` §"Murray & Raj solution files" and §"mFSTSP-VDS folders and solution
+files".  Two header blocks exist: the mFSTSP one (``problemName, vehicleFileID, cutoffTime, …,
+Etype, ITER``) and the mFSTSP-VDS one of Raj & Murray's variable-speed study
+(``problemName,vehicleFileID,UAVSpeedType,numUAVs,numTrucks``), whose rows
+write vehicle ids and nodes as floats (``2.0``).  Reading extracts only the
+decisions: the route (the ``Travel from node i to node j`` rows), the sorties
+(``Prepare to launch`` → ``Serving UAV customer`` → ``Recovered …``), the
+order of the truck's operations at each stop and, in a VDS file, the duration
+of each sortie leg's cruise row, which with the leg's length gives the speed it
+was flown at (:func:`solution_with_speeds`).  Writing produces the same
+layouts from an evaluated schedule, one row per activity, so that tools
+written for their archives can read our plans.
 """
 
 from __future__ import annotations
 
+import math
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 from truckdrone.energy.errors import InputError
@@ -19,24 +26,57 @@ from truckdrone.instances.atomic import write_text_atomic
 from truckdrone.energy.errors import FormatError, SolutionError
 from truckdrone.instances.fields import parse_number, require_file
 from truckdrone.instances.mfstsp import ETYPES, fmt_hms
-from truckdrone.routing.problem import Problem
+from truckdrone.routing.problem import SPEED_POLICIES, Problem
 from truckdrone.routing.solution import Evaluation, Solution, Sortie
 
 HEADER_FIELDS = ["problemName", "vehicleFileID", "cutoffTime", "problemTypeString", "numUAVs", "numTrucks",
                  "requireTruckAtDepot", "requireDriver", "Etype", "ITER"]
+VDS_HEADER_FIELDS = ["problemName", "vehicleFileID", "UAVSpeedType", "numUAVs", "numTrucks"]
 ASSIGNMENT_FIELDS = ["vehicleID", "vehicleType", "activityType", "startTime", "startNode", "endTime", "endNode",
                      "Description", "Status"]
+VDS_ETYPE = 1
+"""The mFSTSP-VDS files are all under Murray & Raj's nonlinear model (their Etype 1)."""
 
 _TRAVEL = re.compile(r"Travel from node (\d+) to node (\d+)")
 _LAUNCH = re.compile(r"Launching UAV (\d+)")
 _RETRIEVE = re.compile(r"Retrieving UAV (\d+)")
 _DROP = re.compile(r"Dropping off package to Customer (\d+)")
 _SERVE = re.compile(r"Serving UAV customer (\d+)")
+_CRUISE = re.compile(r"Fly to (?:UAV customer \d+|truck at customer \d+|depot)")
+
+
+@dataclass(frozen=True)
+class CruiseRow:
+    """The cruise row of one sortie leg in an mFSTSP-VDS file.
+
+    Attributes
+    ----------
+    line : int
+        Its line in the file.
+    start_node, end_node : int
+        The leg (the depot copy ``c + 1`` for a return to the depot).
+    duration_s : float
+        endTime − startTime [s], positive.
+    """
+
+    line: int
+    start_node: int
+    end_node: int
+    duration_s: float
 
 
 @dataclass(frozen=True)
 class MfstspSolutionFile:
-    """A parsed solution file: its header, objective and decisions."""
+    """A parsed solution file: its header, objective and decisions.
+
+    ``speed_policy`` is the ``UAVSpeedType`` of an mFSTSP-VDS file (None for
+    an mFSTSP file); then ``cruise_rows`` holds, for each sortie of
+    ``solution`` in order, the cruise rows of its legs, and the sorties name
+    no speeds until :func:`solution_with_speeds` computes them against a
+    problem.  A VDS file states no cutoff, rule flags or Etype: its
+    ``problem_type`` is ``"mFSTSP-VDS"``, both rule flags are True and the
+    Etype is the nonlinear model's.
+    """
 
     path: Path
     problem_name: str
@@ -48,6 +88,8 @@ class MfstspSolutionFile:
     problem_type: str
     objective_s: float
     solution: Solution
+    speed_policy: str | None = None
+    cruise_rows: tuple[tuple[CruiseRow, ...], ...] = ()
 
     @property
     def energy_model(self) -> str:
@@ -61,8 +103,40 @@ def _bool(path, line, field, text):
     return text == "True"
 
 
+def _integer(path, line: int, field: str, text: str) -> int:
+    """An integer written as ``12``; :class:`FormatError` otherwise."""
+    return parse_number(path, line, field, text, int)
+
+
+def _integral(path, line: int, field: str, text: str) -> int:
+    """An integer written as ``12`` or ``12.0`` (pandas' float columns); :class:`FormatError` otherwise."""
+    value = parse_number(path, line, field, text)
+    if not (math.isfinite(value) and value == int(value)):
+        raise FormatError(path, f"{text!r} is not a whole number", line, field)
+    return int(value)
+
+
+def _header(path, numbered) -> tuple[bool, list[str], int]:
+    """Whether the file has the VDS header, the values line's fields and its line number."""
+    (l1, head), (l2, vals) = numbered[0], numbered[1]
+    names = [h.strip() for h in head.split(",")]
+    while names and names[-1] == "":
+        names.pop()
+    vds = names == VDS_HEADER_FIELDS
+    if not vds and names[:len(HEADER_FIELDS)] != HEADER_FIELDS:
+        raise FormatError(path, f"expected the header {', '.join(HEADER_FIELDS)} (mFSTSP) or "
+                                f"{','.join(VDS_HEADER_FIELDS)} (mFSTSP-VDS)", l1)
+    v = [x.strip() for x in vals.split(",")]
+    while v and v[-1] == "":
+        v.pop()
+    fields = VDS_HEADER_FIELDS if vds else HEADER_FIELDS
+    if (len(v) != len(fields)) if vds else (len(v) < len(fields)):
+        raise FormatError(path, f"expected {len(fields)} header values, got {len(v)}", l2)
+    return vds, v, l2
+
+
 def read_solution(path) -> MfstspSolutionFile:
-    """Read a ``tbl_solutions_*.csv`` file."""
+    """Read a ``tbl_solutions_*.csv`` file (mFSTSP or mFSTSP-VDS header)."""
     path = require_file(Path(path), "solution file")
     try:
         lines = path.read_text(encoding="utf-8").splitlines()
@@ -71,20 +145,30 @@ def read_solution(path) -> MfstspSolutionFile:
     numbered = [(k + 1, ln.strip()) for k, ln in enumerate(lines) if ln.strip()]
     if len(numbered) < 4:
         raise FormatError(path, "too short for a solution file (header, values, objective, assignments)")
-    (l1, head), (l2, vals) = numbered[0], numbered[1]
-    names = [h.strip() for h in head.split(",")]
-    if names[:len(HEADER_FIELDS)] != HEADER_FIELDS:
-        raise FormatError(path, f"expected the header {', '.join(HEADER_FIELDS)}", l1)
-    v = [x.strip() for x in vals.split(",")]
-    if len(v) < len(HEADER_FIELDS):
-        raise FormatError(path, f"expected {len(HEADER_FIELDS)} header values, got {len(v)}", l2)
-    vehicle = parse_number(path, l2, "vehicleFileID", v[1], int)
-    n_uavs = parse_number(path, l2, "numUAVs", v[4], int)
-    truck_at_depot = _bool(path, l2, "requireTruckAtDepot", v[6])
-    driver = _bool(path, l2, "requireDriver", v[7])
-    etype = parse_number(path, l2, "Etype", v[8], int)
-    if etype not in ETYPES:
-        raise FormatError(path, f"unknown Etype {etype} (1–5)", l2, "Etype")
+    vds, v, l2 = _header(path, numbered)
+    if vds:
+        vehicle = parse_number(path, l2, "vehicleFileID", v[1], int)
+        policy = v[2]
+        if policy not in SPEED_POLICIES:
+            raise FormatError(path, f"unknown speed type {policy!r}; known: {', '.join(SPEED_POLICIES)}", l2,
+                              "UAVSpeedType")
+        n_uavs = parse_number(path, l2, "numUAVs", v[3], int)
+        truck_at_depot = driver = True
+        etype, problem_type = VDS_ETYPE, "mFSTSP-VDS"
+        number = _integral
+    else:
+        vehicle = parse_number(path, l2, "vehicleFileID", v[1], int)
+        policy = None
+        n_uavs = parse_number(path, l2, "numUAVs", v[4], int)
+        truck_at_depot = _bool(path, l2, "requireTruckAtDepot", v[6])
+        driver = _bool(path, l2, "requireDriver", v[7])
+        etype = parse_number(path, l2, "Etype", v[8], int)
+        if etype not in ETYPES:
+            raise FormatError(path, f"unknown Etype {etype} (1–5)", l2, "Etype")
+        problem_type = v[3]
+        number = _integer
+    if n_uavs < 1:
+        raise FormatError(path, f"numUAVs must be at least 1, got {n_uavs}", l2, "numUAVs")
     objective = None
     start = None
     for k, (ln, text) in enumerate(numbered[2:], start=2):
@@ -102,17 +186,17 @@ def read_solution(path) -> MfstspSolutionFile:
         raise FormatError(path, f"expected the assignment header {', '.join(ASSIGNMENT_FIELDS)}", ln)
     route: list[int] = []
     order: dict[int, list[str]] = {}
-    uav_events: dict[int, list[tuple[str, int, int]]] = {}
+    uav_events: dict[int, list[tuple]] = {}
     for ln, text in numbered[start + 1:]:
         f = [x.strip() for x in text.split(",")]
         while f and f[-1] == "":
             f.pop()
         if len(f) != len(ASSIGNMENT_FIELDS):
             raise FormatError(path, f"expected {len(ASSIGNMENT_FIELDS)} fields, got {len(f)}", ln)
-        vid = parse_number(path, ln, "vehicleID", f[0], int)
+        vid = number(path, ln, "vehicleID", f[0])
         start_time = parse_number(path, ln, "startTime", f[3])
-        node = parse_number(path, ln, "startNode", f[4], int)
-        end_node = parse_number(path, ln, "endNode", f[6], int)
+        node = number(path, ln, "startNode", f[4])
+        end_node = number(path, ln, "endNode", f[6])
         if start_time < 0:
             raise FormatError(path, f"negative start time {start_time}", ln, "startTime")
         desc = f[7]
@@ -138,33 +222,56 @@ def read_solution(path) -> MfstspSolutionFile:
                 uav_events.setdefault(vid, []).append(("serve", int(_SERVE.fullmatch(desc).group(1)), ln))
             elif desc.startswith("Recovered"):
                 uav_events.setdefault(vid, []).append(("recover", node, ln))
+            elif vds and _CRUISE.fullmatch(desc):
+                duration = parse_number(path, ln, "endTime", f[5]) - start_time
+                if not duration > 0:
+                    raise FormatError(path, f"a cruise row must last a positive time (its speed is the leg's length "
+                                            f"over it), got {duration:.9g} s", ln, "endTime")
+                uav_events.setdefault(vid, []).append(("cruise", CruiseRow(ln, node, end_node, duration), ln))
         else:
             raise FormatError(path, f"vehicleType must be Truck or UAV, got {f[1]!r}", ln, "vehicleType")
-        del end_node
     if not route:
         route = [0]
-    sorties = []
+    sorties, cruise_rows = [], []
     for vid, events in uav_events.items():
         current: dict = {}
         for kind, node, ln in events:
             if kind == "launch":
                 if current:
                     raise SolutionError(path, f"UAV {vid} is launched again before it was recovered", ln)
-                current = {"launch": node, "customers": []}
+                current = {"launch": node, "customers": [], "cruise": []}
+            elif not current:
+                what = {"serve": f"serves customer {node}", "cruise": "flies", "recover": "is recovered"}[kind]
+                raise SolutionError(path, f"UAV {vid} {what} without being launched", ln)
             elif kind == "serve":
-                if not current:
-                    raise SolutionError(path, f"UAV {vid} serves customer {node} without being launched", ln)
                 current["customers"].append(node)
+            elif kind == "cruise":
+                current["cruise"].append(node)
             else:
-                if not current:
-                    raise SolutionError(path, f"UAV {vid} is recovered without being launched", ln)
-                sorties.append(Sortie(vid, current["launch"], tuple(current["customers"]), node))
+                sortie = Sortie(vid, current["launch"], tuple(current["customers"]), node)
+                if vds:
+                    cruise_rows.append(_check_cruise(path, sortie, current["cruise"], ln))
+                sorties.append(sortie)
                 current = {}
         if current:
             raise SolutionError(path, f"UAV {vid} is launched at node {current['launch']} and never recovered")
     solution = Solution(tuple(route), tuple(sorties), {k: tuple(o) for k, o in order.items()})
     return MfstspSolutionFile(path, v[0], vehicle, n_uavs, truck_at_depot, driver, etype,
-                              v[3], objective, solution)
+                              problem_type, objective, solution, policy, tuple(cruise_rows))
+
+
+def _check_cruise(path, sortie: Sortie, rows: list[CruiseRow], line: int) -> tuple[CruiseRow, ...]:
+    """The cruise rows of a VDS sortie, one per leg in order; :class:`FormatError` naming the line otherwise."""
+    legs = list(zip(sortie.stops, sortie.stops[1:]))
+    if len(rows) != len(legs):
+        raise FormatError(path, f"UAV {sortie.drone}: the sortie recovered here has {len(legs)} legs but "
+                                f"{len(rows)} cruise rows ('Fly to …'); each leg's speed comes from its cruise row", line)
+    for row, (i, j) in zip(rows, legs):
+        if (row.start_node, row.end_node) != (i, j):
+            field = "startNode" if row.start_node != i else "endNode"
+            raise FormatError(path, f"UAV {sortie.drone}: cruise row from node {row.start_node} to {row.end_node}, "
+                                    f"but the sortie's leg is {i} → {j}", row.line, field)
+    return tuple(rows)
 
 
 def check_against_problem(sol: MfstspSolutionFile, problem: Problem) -> None:
@@ -180,6 +287,39 @@ def check_against_problem(sol: MfstspSolutionFile, problem: Problem) -> None:
         for n in s.stops:
             if not 0 <= n <= c1:
                 raise SolutionError(sol.path, f"UAV {s.drone}: node {n} does not exist (nodes 0..{c1})")
+
+
+def solution_with_speeds(sol: MfstspSolutionFile, problem: Problem) -> Solution:
+    """The decisions of a VDS file with every sortie leg's speed: the leg's length over its cruise row's duration.
+
+    The length is the drone type's ``distance_m`` (haversine with Murray &
+    Raj's Earth radius for their folders).  A file without a speed type (an
+    mFSTSP file) gives its decisions unchanged.  Call
+    :func:`check_against_problem` first.
+
+    Raises
+    ------
+    SolutionError
+        The problem's drone type has no speed bounds, or a leg has no length.
+    """
+    if sol.speed_policy is None:
+        return sol.solution
+    sorties = []
+    for s, rows in zip(sol.solution.sorties, sol.cruise_rows):
+        dtype = problem.uav(s.drone).type
+        if dtype.speeds is None:
+            raise SolutionError(sol.path, f"the file's UAV speeds are decisions ({sol.speed_policy}), but drone "
+                                          f"type {dtype.name!r} of problem {problem.name} has none (read the folder "
+                                          f"as mfstsp-vds)")
+        speeds = []
+        for row in rows:
+            length_m = float(dtype.distance_m[row.start_node, row.end_node])
+            if not length_m > 0:
+                raise SolutionError(sol.path, f"UAV {s.drone}: leg {row.start_node} → {row.end_node} has no length in "
+                                              f"problem {problem.name}, so its cruise row gives no speed", row.line)
+            speeds.append(length_m / row.duration_s)
+        sorties.append(s.with_speeds(speeds))
+    return replace(sol.solution, sorties=tuple(sorties))
 
 
 def _rows_for(problem: Problem, solution: Solution, evaluation: Evaluation) -> list[tuple]:
