@@ -380,6 +380,8 @@ def _rows_for(problem: Problem, solution: Solution, evaluation: Evaluation) -> l
             where = "Depot" if i == 0 else (f"Customer {i}" if leg == 0 else f"UAV customer {i}")
             take = f"Takeoff from {'truck at ' if leg == 0 and i != 0 else ''}{where}"
             tt, ft, lt = float(d.takeoff_s[i, j]), float(d.cruise_s[i, j]), float(d.landing_s[i, j])
+            if d.speeds is not None:
+                ft = _cruise_time_s(d, t, leg, i, j)
             rows.append((v, "UAV", f"UAV taking off or landing {parcel}", time, i, time + tt, i, take, "Traveling"))
             time += tt
             if loaded:
@@ -411,15 +413,55 @@ def _rows_for(problem: Problem, solution: Solution, evaluation: Evaluation) -> l
     return truck + final + uav
 
 
+def _cruise_time_s(dtype, timing, leg: int, i: int, j: int) -> float:
+    """Cruise time of leg ``leg`` (i → j) of a sortie at the speed its evaluation flew [s]."""
+    length_m = float(dtype.distance_m[i, j])
+    speed = timing.speeds_m_s[leg] if leg < len(timing.speeds_m_s) else 0.0
+    if not (length_m > 0 and speed > 0):
+        raise InputError(f"cannot write the mFSTSP-VDS layout: leg {i} → {j} of UAV {timing.sortie.drone} has no "
+                         "length or speed, and the layout gives each leg's speed as its length over its cruise time")
+    return length_m / speed
+
+
+def _speed_policy(problem: Problem) -> str | None:
+    """The one speed policy of the problem's carried drone types, None if their legs take tabulated times."""
+    policies = {None if u.type.speeds is None else u.type.speeds.policy for u in problem.carried}
+    if len(policies) > 1:
+        raise InputError("cannot write a tbl_solutions file for drones under different speed policies "
+                         f"({', '.join(sorted(str(p) for p in policies))}): its header names one UAVSpeedType")
+    return policies.pop() if policies else None
+
+
 def write_solution(path, problem: Problem, solution: Solution, evaluation: Evaluation, vehicle_file: int = 101,
                    etype: int = 1, problem_type: str = "mFSTSP Heuristic", cutoff_s: float = 0.0) -> Path:
-    """Write an evaluated plan as a ``tbl_solutions`` file (atomically: nothing is left on error)."""
+    """Write an evaluated plan as a ``tbl_solutions`` file (atomically: nothing is left on error).
+
+    For drones whose speeds are decisions (:class:`routing.problem.Speeds`)
+    the file has the mFSTSP-VDS layout: the five-field header with the speed
+    policy as ``UAVSpeedType``, vehicle ids and nodes as floats, every time as
+    the shortest decimal that reads back to the same float, and each cruise
+    row lasting the leg's length over the speed the evaluation flew it at, so
+    that reading the file recovers the speeds.  Otherwise the mFSTSP layout;
+    ``etype``, ``problem_type`` and ``cutoff_s`` fill its header.
+    """
     if evaluation.schedule is None:
         raise InputError("cannot write an mFSTSP solution file for a plan without a schedule")
     if any(s.launch == s.recovery for s in solution.sorties):
         raise InputError("cannot write an mFSTSP solution file for a plan with round trips (a sortie recovered "
                          "at its launch stop): the tbl_solutions layout has none")
     path = Path(path)
+    policy = _speed_policy(problem)
+    if policy is not None:
+        lines = [",".join(VDS_HEADER_FIELDS),
+                 f"{problem.name},{vehicle_file},{policy},{len(problem.uavs)},-1",
+                 "",
+                 f"Objective Function Value: {evaluation.makespan_s:.6f} ",
+                 "",
+                 "Assignments: ",
+                 ",".join(ASSIGNMENT_FIELDS)]
+        for r in _rows_for(problem, solution, evaluation):
+            lines.append(",".join([repr(float(r[0])), r[1], r[2], *(repr(float(x)) for x in r[3:7]), r[7], r[8]]))
+        return write_text_atomic(path, "\r\n".join(lines) + "\r\n", newline="")
     rules = problem.rules
     lines = [", ".join(HEADER_FIELDS) + " ",
              f"{problem.name}, {vehicle_file}, {cutoff_s:.6f}, {problem_type}, {len(problem.uavs)}, -1, "
