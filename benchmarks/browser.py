@@ -5,7 +5,10 @@ in a real browser.  Chromium's ``--remote-debugging-pipe`` reads protocol
 commands on file descriptor 3 and writes replies and events on descriptor 4,
 one JSON message per NUL-terminated record, so no websocket client and no
 driver binary are needed.  The browser runs with a fresh profile folder and
-with background networking, component updates, sync and QUIC off.
+with background networking, component updates, sync and QUIC off; with
+``offline=True`` its page has no network at all (DevTools' offline network
+emulation: every request but those for local files fails, as on a machine
+without a connection).
 
 The browser is ``$TRUCKDRONE_CHROMIUM`` or the first of ``chromium``,
 ``chromium-browser``, ``google-chrome`` on the ``PATH`` (:func:`find_chromium`).
@@ -62,15 +65,20 @@ class PageLoad:
         the load event, i.e. until the page's scripts ran and it was painted [ms].
     errors : tuple of str
         Uncaught JavaScript exceptions, ``console.error`` messages and
-        error-level log entries, in order.
+        error-level log entries other than the browser's notes on failed
+        loads, in order.
     requests : tuple of str
         URL of every request the page made (the page itself included).
+    failed : tuple of str
+        ``"URL: reason"`` of every request that failed (e.g. a missing file,
+        or ``net::ERR_INTERNET_DISCONNECTED`` offline), in order.
     """
 
     url: str
     render_ms: float
     errors: tuple[str, ...]
     requests: tuple[str, ...]
+    failed: tuple[str, ...]
 
 
 class Chromium:
@@ -84,10 +92,12 @@ class Chromium:
         Viewport size [CSS px].
     timeout_s : float
         Longest wait for any reply or for a page to load [s].
+    offline : bool
+        Cut the page off every network (local files still load).
     """
 
     def __init__(self, executable: str | None = None, width_px: int = 1280, height_px: int = 900,
-                 timeout_s: float = 60.0):
+                 timeout_s: float = 60.0, offline: bool = False):
         self.executable = executable or find_chromium()
         if self.executable is None:
             raise BrowserError("no Chromium found (install chromium or set TRUCKDRONE_CHROMIUM)")
@@ -124,6 +134,9 @@ class Chromium:
             self._session = self._call("Target.attachToTarget", {"targetId": target, "flatten": True})["sessionId"]
             for domain in ("Page", "Runtime", "Log", "Network", "Performance"):
                 self.call(f"{domain}.enable")
+            if offline:
+                self.call("Network.emulateNetworkConditions", {"offline": True, "latency": 0,
+                                                               "downloadThroughput": -1, "uploadThroughput": -1})
             self._viewport(height_px)
         except BaseException:
             self.close()
@@ -196,7 +209,7 @@ class Chromium:
         self._wait_event("Page.loadEventFired")
         render_ms = self.evaluate("new Promise(r => requestAnimationFrame(() => requestAnimationFrame("
                                   "() => r(performance.now()))))")
-        errors, requests = [], []
+        errors, requests, failed, urls = [], [], [], {}
         for event in self._events:
             method, params = event["method"], event.get("params", {})
             if method == "Runtime.exceptionThrown":
@@ -205,10 +218,14 @@ class Chromium:
             elif method == "Runtime.consoleAPICalled" and params.get("type") == "error":
                 errors.append(" ".join(str(a.get("value", a.get("description", ""))) for a in params.get("args", [])))
             elif method == "Log.entryAdded" and params.get("entry", {}).get("level") == "error":
-                errors.append(params["entry"].get("text", ""))
+                if params["entry"].get("source") != "network":  # a failed load: listed in ``failed``
+                    errors.append(params["entry"].get("text", ""))
             elif method == "Network.requestWillBeSent":
-                requests.append(params.get("request", {}).get("url", ""))
-        return PageLoad(url, float(render_ms), tuple(errors), tuple(requests))
+                urls[params.get("requestId")] = params.get("request", {}).get("url", "")
+                requests.append(urls[params.get("requestId")])
+            elif method == "Network.loadingFailed":
+                failed.append(f"{urls.get(params.get('requestId'), '?')}: {params.get('errorText', 'failed')}")
+        return PageLoad(url, float(render_ms), tuple(errors), tuple(requests), tuple(failed))
 
     def evaluate(self, expression: str):
         """The value of a JavaScript expression in the page (promises are awaited)."""

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 
 from truckdrone.cli.loading import FORMATS, load_problem
-from truckdrone.cli.output import add_no_clobber, check_outputs
+from truckdrone.cli.output import add_map_tiles, add_no_clobber, check_outputs, map_tiles_note
 from truckdrone.energy.errors import InputError
 from truckdrone.instances.atomic import open_output
 from truckdrone.routing.solve import solve
@@ -31,6 +31,7 @@ def add_parser(sub) -> None:
     q.add_argument("--time-limit", type=float, default=10.0, help="wall time limit of each plan [s]")
     q.add_argument("--seed", type=int, default=0)
     q.add_argument("--html", default=None, metavar="FILE", help="write the comparison as one self-contained HTML file")
+    add_map_tiles(q)
     add_no_clobber(q)
     q.add_argument("--json", action="store_true")
     q.set_defaults(func=cmd_compare)
@@ -60,8 +61,9 @@ def cmd_compare(args):
                for m, p in problems.items()}
     from truckdrone.routing.html_report import compare, write_html
 
-    comparison = compare(problems, results)
+    comparison = compare(problems, results, tiles=args.map_tiles)
     name = problems[models[0]].name
+    map_tiles_note(args, problems[models[0]])
     if args.html:
         with open_output(args.html) as fh:
             write_html(fh, comparison, title=f"{name}: {', '.join(models)}")

@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from truckdrone.cli.loading import FORMATS, add_speeds_arg, load_problem, load_solution, solution_problem_options
-from truckdrone.cli.output import add_no_clobber, check_outputs, check_png, write_figures
+from truckdrone.cli.output import add_map_tiles, add_no_clobber, check_outputs, check_png, write_figures
 from truckdrone.routing.evaluate import evaluate
 from truckdrone.routing.report import schedule_text, summary
 
@@ -36,6 +36,7 @@ def add_parser(sub) -> None:
     q.add_argument("--plot", default=None, help="PNG map of the truck route and sorties")
     q.add_argument("--html", default=None, metavar="FILE",
                    help="self-contained HTML report: map, timeline, energy by flight phase, summary")
+    add_map_tiles(q)
     add_no_clobber(q)
     q.set_defaults(func=cmd_show)
 

@@ -88,6 +88,27 @@ def add_no_clobber(parser) -> None:
                         help="refuse to replace an existing output file (devices and FIFOs are still written to)")
 
 
+def add_map_tiles(parser) -> None:
+    """The ``--map-tiles`` option of a command that writes an ``--html`` report."""
+    parser.add_argument("--map-tiles", action="store_true",
+                        help="draw the --html report's map over OpenStreetMap tiles, fetched when the page opens "
+                             "(without a network the map shows no tiles); latitude/longitude problems only: "
+                             "problems in metres keep the plain coordinate map")
+
+
+def map_tiles_note(args, problem) -> None:
+    """On stderr, why ``--map-tiles`` draws no tiles for this run (no ``--html``, or a problem in metres)."""
+    if not getattr(args, "map_tiles", False):
+        return
+    from truckdrone.routing.html_report import draws_tiles
+
+    if not getattr(args, "html", None):
+        print("note: --map-tiles has no effect without --html", file=sys.stderr)
+    elif not draws_tiles(problem):
+        print(f"note: --map-tiles: problem {problem.name} has no latitude/longitude coordinates; "
+              "its map is drawn without tiles", file=sys.stderr)
+
+
 def check_png(path, option: str = "--plot") -> None:
     """Refuse an image path whose suffix names another format than PNG (before any work)."""
     if path is not None and Path(path).suffix and Path(path).suffix.lower() != ".png":
@@ -105,9 +126,10 @@ def write_figures(args, problem, plan, doc: dict, title: str | None = None) -> N
         with open_output(args.plot, binary=True) as fh:
             plot_solution(problem, solution, fh, title=title)
         doc["plot"] = args.plot
+    map_tiles_note(args, problem)
     if getattr(args, "html", None):
         from truckdrone.routing.html_report import report
 
         with open_output(args.html) as fh:
-            report(problem, plan).write_html(fh)
+            report(problem, plan, tiles=getattr(args, "map_tiles", False)).write_html(fh)
         doc["html"] = args.html

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 
 from truckdrone.cli.loading import FORMATS, add_speeds_arg, load_problem
-from truckdrone.cli.output import add_no_clobber, check_outputs, check_png, write_figures
+from truckdrone.cli.output import add_map_tiles, add_no_clobber, check_outputs, check_png, write_figures
 from truckdrone.energy.errors import InputError
 from truckdrone.instances import write_solution
 from truckdrone.routing.report import summary
@@ -48,6 +48,7 @@ def add_parser(sub) -> None:
     q.add_argument("--plot", default=None, help="PNG map of the plan")
     q.add_argument("--html", default=None, metavar="FILE",
                    help="self-contained HTML report: map, timeline, energy by flight phase, summary")
+    add_map_tiles(q)
     add_no_clobber(q)
     q.add_argument("--bound", type=float, default=None, metavar="S",
                    help="also compute a lower bound on the makespan (routing.fstsp.bound), CP-SAT limited to S s")

@@ -13,7 +13,11 @@ without a network.
 
 The map draws node coordinates as they are: (x, y) in m, or (longitude,
 latitude) in degrees with the latitude axis stretched by 1 / cos(latitude) so
-that distances look right; there is no background map.  The figures are
+that distances look right.  With ``tiles`` a latitude/longitude map is drawn
+over web-map tiles (OpenStreetMap's by default, :data:`OSM_TILES`): the tiles
+are images under the same plotly traces, fetched when the page opens; where
+they cannot be fetched (no network) they are left out and the map looks as it
+does without them.  Problems in metres keep the plain view.  The figures are
 plotly's, which inlines its JavaScript in the page, so a report opens offline.
 """
 
@@ -24,6 +28,7 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Mapping, Sequence
+from urllib.parse import urlsplit
 
 import numpy as np
 import pandas as pd
@@ -55,10 +60,21 @@ DRONE_COLOURS = ("#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b
 
 TIMELINE_COLUMNS = ["vehicle", "activity", "from_node", "to_node", "start_s", "end_s", "detail"]
 FLIGHT_COLUMNS = ["flight", "drone", "kind", "customers", "start_s", "end_s", "energy_j", "usable_j",
-                  "flight_s", "endurance_s", "slack_s", "cruise_speeds_m_s", "payload_kg"]
+                  "flight_s", "endurance_s", "slack_s", "legs", "cruise_speeds_m_s", "payload_kg"]
 PHASE_COLUMNS = ["flight", "phase", "duration_s", "energy_j"]
 
 _EPS_S = 1e-9
+
+OSM_TILES = "https://tile.openstreetmap.org/{z}/{x}/{y}.png"
+"""The map tiles drawn with ``tiles=True``: OpenStreetMap's standard tile server (XYZ URL template)."""
+
+OSM_ATTRIBUTION = "© OpenStreetMap contributors"
+
+MAX_TILE_ZOOM = 18
+"""Deepest zoom level of the tiles asked for (OpenStreetMap serves 0 to 19)."""
+
+MAX_MERCATOR_LAT_DEG = 85.0511287798
+"""Latitude where web-map tiles end [deg]."""
 
 
 def _local_trip_reports(part, reports):
@@ -93,8 +109,11 @@ class Report:
         One row per drawn activity (:data:`TIMELINE_COLUMNS`), times [s].
     flights : pandas.DataFrame
         One row per sortie and trip (:data:`FLIGHT_COLUMNS`): energy [J],
-        usable battery [J], flight time and endurance window [s], cruise
-        speeds of its legs [m/s], payload at take-off [kg].
+        usable battery [J], flight time and endurance window [s], its legs
+        (``"D→3"``, …) and the cruise ground speed flown on each [m/s] (a
+        sortie's from its schedule, :attr:`SortieTiming.speeds_m_s`, so chosen
+        speeds are shown as flown; 0 for a leg of no length), payload at
+        take-off [kg].
     phases : pandas.DataFrame
         One row per flight and phase of :data:`PHASES` (:data:`PHASE_COLUMNS`):
         duration [s] and energy [J], waiting hover included.
@@ -196,24 +215,39 @@ def _profile_phases(model, profile: FlightProfile, extra_hover_s: float = 0.0) -
     return {p: (d, e) for p, (d, e) in out.items()}
 
 
-def _speeds(profile: FlightProfile) -> tuple[float, ...]:
-    kind, speed = np.ravel(profile.kind), np.ravel(profile.ground_speed_m_s)
-    return tuple(round(float(v), 2) for k, v in zip(kind, speed) if k == K.CRUISE)
+def _legs(problem: Problem, stops: Sequence[int]) -> tuple[str, ...]:
+    """Labels of the legs through ``stops``: ``("D→3", "3→5", "5→D")``."""
+    return tuple(_path_label(problem, stops[k:k + 2]) for k in range(len(stops) - 1))
+
+
+def _trip_speeds(cls, stops: Sequence[int]) -> tuple[float, ...]:
+    """Cruise ground speed of each leg of a trip through ``stops`` (local numbering) [m/s], as its class's
+    tables give it to the multi-trip evaluator (distance over cruise time; 0 for a leg with no cruise)."""
+    out = []
+    for a, b in zip(stops, stops[1:]):
+        cruise = float(cls.cruise_s[a, b])
+        out.append(float(cls.distance_m[a, b]) / cruise if cruise > 0 else 0.0)
+    return tuple(out)
 
 
 def flight_tables(problem: Problem, solution: Solution, evaluation: Evaluation) -> tuple[pd.DataFrame, pd.DataFrame]:
-    """The ``flights`` and ``phases`` tables of :class:`Report` for an evaluated plan."""
+    """The ``flights`` and ``phases`` tables of :class:`Report` for an evaluated plan.
+
+    A sortie's phases are those of its flight profile at the leg speeds its
+    schedule flies (:attr:`SortieTiming.speeds_m_s`), as the evaluator prices it.
+    """
     flights, phases = [], []
     if evaluation.schedule is not None:
         for t in evaluation.schedule.sorties:
             s = t.sortie
             dtype = problem.uav(s.drone).type
-            profile = route_flight_profile(problem, dtype, [np.array([n]) for n in s.stops])
+            profile = route_flight_profile(problem, dtype, [np.array([n]) for n in s.stops],
+                                           np.array([t.speeds_m_s]) if t.speeds_m_s else None)
             name = f"drone {s.drone}: {_path_label(problem, s.stops)}"
             battery = dtype.battery
             flights.append((name, s.drone, "sortie", s.customers, t.takeoff_s, t.touchdown_s, t.energy_j,
                             math.nan if battery is None else float(battery.usable_j), t.touchdown_s - t.takeoff_s,
-                            t.endurance_s, t.slack_s, _speeds(profile),
+                            t.endurance_s, t.slack_s, _legs(problem, s.stops), t.speeds_m_s,
                             float(sum(problem.parcel_kg[c] for c in s.customers))))
             for p, (d, e) in _profile_phases(dtype.model, profile, t.hover_s).items():
                 phases.append((name, p, d, e))
@@ -227,7 +261,8 @@ def flight_tables(problem: Problem, solution: Solution, evaluation: Evaluation) 
             endurance = float(np.ravel(cls.model.max_duration_s(profile, cls.battery))[0])
             flights.append((name, r.drone, "trip", r.customers, r.start_s, r.end_s, r.energy_j,
                             math.nan if cls.battery is None else float(cls.battery.usable_j), r.flight_s,
-                            endurance, endurance - r.flight_s, _speeds(profile), r.payload_kg))
+                            endurance, endurance - r.flight_s, _legs(problem, (0, *r.customers, 0)),
+                            _trip_speeds(cls, (0, *local.customers, 0)), r.payload_kg))
             for p, (d, e) in _profile_phases(cls.model, profile).items():
                 phases.append((name, p, d, e))
     return pd.DataFrame(flights, columns=FLIGHT_COLUMNS), pd.DataFrame(phases, columns=PHASE_COLUMNS)
@@ -406,6 +441,7 @@ def _map_traces(go, problem: Problem, solution: Solution, evaluation: Evaluation
                         line += f" of {row.usable_j / 3600:.2f} Wh"
                 if math.isfinite(row.slack_s):
                     line += f"<br>slack {row.slack_s:.1f} s"
+                line += f"<br>{_speeds_text(row)}"
             text.append(line)
         traces.append(go.Scatter(x=xy[customers, 0], y=xy[customers, 1], mode="markers+text" if labels else "markers",
                                  name=f"drone {drone} customer", legendgroup=f"drone {drone}",
@@ -433,10 +469,133 @@ def _axes_units(problem: Problem) -> tuple[str, str, float]:
     return "x [m]", "y [m]", 1.0
 
 
+def draws_tiles(problem: Problem) -> bool:
+    """Whether a map of ``problem`` can lie on web-map tiles: its coordinates are latitude/longitude."""
+    return problem.coordinates is not None and problem.coordinate_system == "latlon"
+
+
+def _tile_template(tiles: bool | str) -> str | None:
+    """The XYZ URL template ``tiles`` asks for (True: :data:`OSM_TILES`), or None for no tiles."""
+    if tiles is False:
+        return None
+    if tiles is True:
+        return OSM_TILES
+    if not isinstance(tiles, str) or not all(f"{{{k}}}" in tiles for k in "zxy"):
+        raise InputError(f"tiles: give True, False or a tile URL template with {{z}}, {{x}} and {{y}}, got {tiles!r}")
+    return tiles
+
+
+def _attribution(template: str) -> str:
+    return OSM_ATTRIBUTION if template == OSM_TILES else f"map tiles: {urlsplit(template).netloc or template}"
+
+
+def _tile_lat_deg(y: float, n: int) -> float:
+    """Latitude of the northern edge of tile row ``y`` of ``n`` [deg] (web Mercator)."""
+    return math.degrees(math.atan(math.sinh(math.pi * (1 - 2 * y / n))))
+
+
+def tile_box(coordinates_deg, aspect: float = 1.0) -> tuple[float, float, float, float]:
+    """The area a tiled map shows: the points with a margin of a tenth of their extent (at least 0.002°),
+    widened or heightened to ``aspect``.
+
+    Parameters
+    ----------
+    coordinates_deg : array of shape (n, 2)
+        (latitude, longitude) of the points [deg].
+    aspect : float
+        Width over height of the area in true length (east–west over
+        north–south), e.g. that of the plot it fills.
+
+    Returns
+    -------
+    south, north, west, east : float
+        Edges [deg], within the web-map's latitudes ±85.05° and longitudes ±180°.
+    """
+    lat_lon = np.asarray(coordinates_deg, dtype=float).reshape(-1, 2)
+    lat, lon = lat_lon[:, 0], lat_lon[:, 1]
+    half_lat = 0.6 * float(np.ptp(lat)) + 0.002
+    half_lon = 0.6 * float(np.ptp(lon)) + 0.002
+    mid_lat, mid_lon = (float(lat.min()) + float(lat.max())) / 2, (float(lon.min()) + float(lon.max())) / 2
+    cos_lat = max(math.cos(math.radians(mid_lat)), 1e-6)
+    half_lat = max(half_lat, half_lon * cos_lat / aspect)
+    half_lon = max(half_lon, aspect * half_lat / cos_lat)
+    return (max(mid_lat - half_lat, -MAX_MERCATOR_LAT_DEG), min(mid_lat + half_lat, MAX_MERCATOR_LAT_DEG),
+            max(mid_lon - half_lon, -180.0), min(mid_lon + half_lon, 180.0))
+
+
+def tile_images(box: tuple[float, float, float, float], template: str = OSM_TILES, max_tiles: int = 30,
+                xref: str = "x", yref: str = "y") -> list[dict]:
+    """plotly layout images of the web-map tiles over an area, at the deepest zoom that needs few tiles.
+
+    Parameters
+    ----------
+    box : (south, north, west, east)
+        The area [deg] (:func:`tile_box`).
+    template : str
+        XYZ tile URL with ``{z}``, ``{x}`` and ``{y}``.
+    max_tiles : int
+        Most tiles to cover ``box`` with.
+    xref, yref : str
+        The plotly axes (longitude, latitude) the images lie on.
+
+    Returns
+    -------
+    list of dict
+        One image per tile, stretched between its edges in degrees and drawn
+        below the traces.  On axes linear in degrees a tile's rows keep their
+        Mercator spacing, which over one tile differs from a linear one by
+        less than a pixel at the zoom levels of a delivery area.
+    """
+    south, north, west, east = box
+
+    def column(lon_deg: float, n: int) -> int:
+        return min(max(int((lon_deg + 180.0) / 360.0 * n), 0), n - 1)
+
+    def row(lat_deg: float, n: int) -> int:
+        phi = math.radians(lat_deg)
+        return min(max(int((1 - math.asinh(math.tan(phi)) / math.pi) / 2 * n), 0), n - 1)
+
+    for zoom in range(MAX_TILE_ZOOM, -1, -1):
+        n = 2 ** zoom
+        x0, x1, y0, y1 = column(west, n), column(east, n), row(north, n), row(south, n)
+        if (x1 - x0 + 1) * (y1 - y0 + 1) <= max_tiles:
+            break
+    images = []
+    for x in range(x0, x1 + 1):
+        for y in range(y0, y1 + 1):
+            top, bottom = _tile_lat_deg(y, n), _tile_lat_deg(y + 1, n)
+            images.append(dict(source=template.format(z=zoom, x=x, y=y), xref=xref, yref=yref,
+                               x=x / n * 360.0 - 180.0, y=top, sizex=360.0 / n, sizey=top - bottom,
+                               sizing="stretch", xanchor="left", yanchor="top", layer="below"))
+    return images
+
+
+def _add_tiles(fig, problem: Problem, template: str, max_tiles: int, aspect: float,
+               axes: Sequence[tuple[str, str]]) -> None:
+    """Tiles under each (x axis, y axis) pair of ``fig``, the axes fixed to the tiled area (the plot shrinks to
+    keep distances true rather than show ground without tiles), the attribution in the last one's corner;
+    the grid of degrees stays over them.  ``aspect``: width over height of one plot (see :func:`tile_box`)."""
+    south, north, west, east = box = tile_box(problem.coordinates, aspect)
+    for xref, yref in axes:
+        for image in tile_images(box, template, max_tiles, xref, yref):
+            fig.add_layout_image(image)
+    xref, yref = axes[-1]
+    fig.add_annotation(text=_attribution(template), xref=f"{xref} domain", yref=f"{yref} domain", x=1, y=0,
+                       xanchor="right", yanchor="bottom", showarrow=False, font=dict(size=10, color="#333333"),
+                       bgcolor="rgba(255,255,255,0.75)")
+    fig.update_xaxes(range=[west, east], constrain="domain")
+    fig.update_yaxes(range=[south, north], constrain="domain")
+
+
 def map_figure(problem: Problem, solution: Solution, evaluation: Evaluation | None, flights: pd.DataFrame,
-               title: str | None = None):
-    """The plan on a plain coordinate map (see the module's notes on lat/lon)."""
+               title: str | None = None, tiles: bool | str = False):
+    """The plan on a coordinate map, over web-map tiles with ``tiles`` (see the module's notes on lat/lon).
+
+    ``tiles`` is True (:data:`OSM_TILES`), an XYZ tile URL template, or False;
+    it is ignored for a problem whose coordinates are not latitude/longitude.
+    """
     go, _ = _plotly()
+    template = _tile_template(tiles)
     fig = go.Figure()
     if problem.coordinates is None:
         fig.add_annotation(text=f"problem {problem.name} has no coordinates to draw", showarrow=False)
@@ -449,6 +608,8 @@ def map_figure(problem: Problem, solution: Solution, evaluation: Evaluation | No
     fig.update_xaxes(title=xlab, showgrid=True, gridcolor="#e5e5e5", zeroline=False)
     fig.update_yaxes(title=ylab, showgrid=True, gridcolor="#e5e5e5", zeroline=False, scaleanchor="x",
                      scaleratio=ratio)
+    if template is not None and draws_tiles(problem):
+        _add_tiles(fig, problem, template, 30, 1.8, [("x", "y")])
     return fig
 
 
@@ -480,6 +641,12 @@ def timeline_figure(problem: Problem, timeline: pd.DataFrame, makespan_s: float,
     return fig
 
 
+def _speeds_text(row) -> str:
+    """The cruise speed of each leg of a ``flights`` row, for a hover text."""
+    return "cruise speed per leg: " + ", ".join(f"{leg} {v:.2f} m/s"
+                                                 for leg, v in zip(row.legs, row.cruise_speeds_m_s))
+
+
 def energy_figure(flights: pd.DataFrame, phases: pd.DataFrame, axis: str, title: str | None = None):
     """Every sortie and trip as a stacked bar by flight phase, its battery (or endurance window) as a mark."""
     go, _ = _plotly()
@@ -503,10 +670,9 @@ def energy_figure(flights: pd.DataFrame, phases: pd.DataFrame, axis: str, title:
         rows = flights[ok]
         hover = []
         for r in rows.itertuples():
-            speeds = ", ".join(f"{v:g}" for v in r.cruise_speeds_m_s)
             used = f"{r.flight_s:.1f} s of {r.endurance_s:.1f} s" if time_axis else \
                 f"{r.energy_j / 3600:.2f} Wh of {r.usable_j / 3600:.2f} Wh usable"
-            hover.append(f"{r.flight}<br>{used}<br>payload {r.payload_kg:.3f} kg<br>cruise speeds {speeds} m/s")
+            hover.append(f"{r.flight}<br>{used}<br>payload {r.payload_kg:.3f} kg<br>{_speeds_text(r)}")
         fig.add_trace(go.Scatter(y=rows.flight, x=limit[ok], mode="markers",
                                  name="endurance window" if time_axis else "usable battery",
                                  marker=dict(symbol="line-ns-open", size=22, color="#000000", line=dict(width=3)),
@@ -545,7 +711,7 @@ def summary_figure(summary: dict, violations: Sequence[str] = (), title: str | N
 
 # --- the API ----------------------------------------------------------------------------------------
 
-def report(problem: Problem, result: Result | Solution, title: str | None = None) -> Report:
+def report(problem: Problem, result: Result | Solution, title: str | None = None, tiles: bool | str = False) -> Report:
     """Figures and tables of one plan.
 
     Parameters
@@ -556,6 +722,12 @@ def report(problem: Problem, result: Result | Solution, title: str | None = None
         is evaluated here.
     title : str, optional
         Default: the problem's name and the energy model.
+    tiles : bool or str
+        Draw a latitude/longitude map over web-map tiles: True for
+        OpenStreetMap's (:data:`OSM_TILES`), or an XYZ tile URL template with
+        ``{z}``, ``{x}`` and ``{y}``.  The tiles are fetched when the page
+        opens and left out where they cannot be.  Ignored for problems in
+        metres (:func:`draws_tiles`), whose map stays the plain view.
 
     Returns
     -------
@@ -573,13 +745,13 @@ def report(problem: Problem, result: Result | Solution, title: str | None = None
     flights, phases = flight_tables(problem, solution, evaluation)
     timeline = timeline_table(problem, solution, evaluation)
     axis = "time" if any(u.type.model.kind == "limit" for u in problem.uavs) else "energy"
-    figures["map"] = map_figure(problem, solution, evaluation, flights)
+    figures["map"] = map_figure(problem, solution, evaluation, flights, tiles=tiles)
     figures["timeline"] = timeline_figure(problem, timeline, evaluation.makespan_s)
     figures["energy"] = energy_figure(flights, phases, axis)
     return Report(title, figures, summary, timeline, flights, phases, axis)
 
 
-def compare(problems: Mapping[str, Problem], results: Mapping[str, Result]) -> Comparison:
+def compare(problems: Mapping[str, Problem], results: Mapping[str, Result], tiles: bool | str = False) -> Comparison:
     """Each model's plan re-evaluated under every model.
 
     Parameters
@@ -589,12 +761,16 @@ def compare(problems: Mapping[str, Problem], results: Mapping[str, Result]) -> C
         rules; only the drones' energy model differs), keyed by model name.
     results : mapping of str to Result
         The plan made under each model, same keys.
+    tiles : bool or str
+        Web-map tiles under the maps of a latitude/longitude problem, as in
+        :func:`report`.
 
     Returns
     -------
     Comparison
     """
     go, make_subplots = _plotly()
+    template = _tile_template(tiles)
     models = tuple(problems)
     if set(results) != set(models):
         raise InputError(f"compare: plans for {sorted(results)} but problems for {sorted(models)}")
@@ -614,7 +790,7 @@ def compare(problems: Mapping[str, Problem], results: Mapping[str, Result]) -> C
     frame = pd.DataFrame(rows, columns=["plan_model", "eval_model", "makespan_s", "feasible", "violations",
                                         "drone_energy_j", "drone_deliveries", "drone_wh_per_delivery",
                                         "co2e_kg_per_delivery"])
-    reports = tuple(report(problems[m], results[m], title=f"plan under {m}") for m in models)
+    reports = tuple(report(problems[m], results[m], title=f"plan under {m}", tiles=tiles) for m in models)
     figures = {}
     feas = frame.pivot(index="plan_model", columns="eval_model", values="feasible").loc[list(models), list(models)]
     span = frame.pivot(index="plan_model", columns="eval_model", values="makespan_s").loc[list(models), list(models)]
@@ -665,6 +841,9 @@ def compare(problems: Mapping[str, Problem], results: Mapping[str, Result]) -> C
             fig.update_xaxes(title=xlab, row=1, col=k + 1, showgrid=True, gridcolor="#e5e5e5", zeroline=False)
         fig.update_layout(title="the plans side by side", height=520, plot_bgcolor="#fafafa",
                           margin=dict(l=60, r=20, t=80, b=50))
+        if template is not None and draws_tiles(base):
+            axes = [(f"x{'' if k == 0 else k + 1}", f"y{'' if k == 0 else k + 1}") for k in range(len(models))]
+            _add_tiles(fig, base, template, 12, 2.4 / len(models), axes)
         figures["maps"] = fig
     return Comparison(models, frame, reports, figures)
 

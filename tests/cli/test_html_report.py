@@ -8,13 +8,25 @@ DOM: the map's polylines (the truck tour and one per sortie or trip) and markers
 chart's bars (one per flight and phase) and battery marks (one per flight).  A
 screenshot of every page is kept in ``$TRUCKDRONE_ARTIFACTS`` (default: the
 pytest temporary folder) and its path printed.  Skipped where no browser exists.
+
+A latitude/longitude plan drawn with ``--map-tiles`` is opened in a browser
+with no network (the tiles fail to load; nothing else may) and, through the
+library, over tiles from a small tile server on the loopback (every tile
+loads); a problem in metres keeps the plain map and says so.
 """
 
 from __future__ import annotations
 
+import http.server
 import json
+import math
 import os
+import re
+import struct
+import threading
+import zlib
 from pathlib import Path
+from urllib.parse import urlsplit
 
 import pytest
 
@@ -23,7 +35,7 @@ from truckdrone.benchmarks.browser import Chromium, find_chromium
 from truckdrone.cli.loading import load_problem
 from truckdrone.cli.main import main
 from truckdrone.instances import read_solution
-from truckdrone.routing.html_report import report
+from truckdrone.routing.html_report import report, write_html
 from truckdrone.routing.solution import Solution, Sortie, Trip
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -46,6 +58,7 @@ COUNT = """(() => {
       labels: box.querySelectorAll('.heatmaplayer .heatmap-label').length,
       rows: box.querySelectorAll('.yaxislayer-above .ytick').length,
       cells: box.querySelectorAll('.table .cell-text').length,
+      tiles: [...box.querySelectorAll('.imagelayer image')].map(i => i.getAttribute('href')),
     };
   });
   return out;
@@ -72,12 +85,18 @@ def _cli(capsys, *args) -> dict:
     return json.loads(capsys.readouterr().out)
 
 
-def _open(browser, page: Path, artifacts: Path, name: str) -> dict:
-    """Open ``page``; no error, nothing fetched; every figure drawn; screenshot kept. Returns the counts."""
+def _open(browser, page: Path, artifacts: Path, name: str, tiles: tuple[str, ...] = (), offline: bool = False) -> dict:
+    """Open ``page``; no error, nothing fetched but the map ``tiles``, nothing failed but the tiles ``offline``;
+    every figure drawn; screenshot kept. Returns the counts."""
     load = browser.open(page)
     assert load.errors == ()
     fetched = [u for u in load.requests if not u.startswith(("file:", "data:", "blob:"))]
-    assert fetched == []
+    assert sorted(fetched) == sorted(tiles)
+    if offline:
+        assert sorted(f.split(": ")[0] for f in load.failed) == sorted(tiles)
+        assert all(f.endswith(": net::ERR_INTERNET_DISCONNECTED") for f in load.failed)
+    else:
+        assert load.failed == ()
     counts = browser.evaluate(COUNT)
     assert counts and all(c["drawn"] for c in counts.values())
     shot = browser.screenshot(artifacts / f"{name}.png")
@@ -176,3 +195,130 @@ def test_a_page_with_a_script_error_is_caught(tmp_path, browser):
     load = browser.open(page)
     assert any("undefinedFunction" in e for e in load.errors)
     assert (tmp_path / "missing.png").as_uri() in load.requests
+    assert [f.split(": ")[0] for f in load.failed] == [(tmp_path / "missing.png").as_uri()]
+
+
+# --- maps over tiles --------------------------------------------------------------------------------
+
+def _latlon_problem(folder: Path) -> Path:
+    """small-8 moved to Lisbon: the same plan area in latitude/longitude (great-circle truck legs)."""
+    doc = json.loads(SMALL.read_text(encoding="utf-8"))
+    lat0, lon0 = 38.72, -9.14
+    for node in doc["nodes"]:
+        x, y = node.pop("x"), node.pop("y")
+        node["lat"] = lat0 + (y - 4000.0) / 111_320.0
+        node["lon"] = lon0 + (x - 4000.0) / (111_320.0 * math.cos(math.radians(lat0)))
+    doc.update(name="lisbon-8", coordinates="latlon")
+    doc["truck"]["metric"] = "euclidean"
+    path = folder / "lisbon-8.json"
+    path.write_text(json.dumps(doc), encoding="utf-8")
+    return path
+
+
+@pytest.fixture(scope="module")
+def offline_browser():
+    with Chromium(CHROMIUM, offline=True) as b:
+        yield b
+
+
+def _tile_urls(page: Path) -> list[str]:
+    """The tile URLs in a page's figures (JSON strings in the page), in order."""
+    text = page.read_text(encoding="utf-8")
+    return [json.loads(m) for m in re.findall(r'"source":("(?:[^"\\]|\\.)*")', text)]
+
+
+def test_latlon_plan_over_tiles_with_no_network(tmp_path, capsys, offline_browser, artifacts):
+    path = _latlon_problem(tmp_path)
+    sol, page = tmp_path / "plan.json", tmp_path / "tiles.html"
+    _cli(capsys, "solve", path, "--drones", 2, "--time-limit", 0.5, "--quiet", "--out", sol,
+         "--html", tmp_path / "solve.html", "--map-tiles")
+    _cli(capsys, "show", path, "--drones", 2, "--solution", sol, "--html", page, "--map-tiles")
+    assert capsys.readouterr().err == ""
+    problem = load_problem(path, drones=2)
+    solution = read_solution(sol, problem).solution
+    assert solution.sorties and problem.coordinate_system == "latlon"
+    tiles = _tile_urls(page)
+    assert tiles and all(u.startswith("https://tile.openstreetmap.org/") for u in tiles)
+    assert _tile_urls(tmp_path / "solve.html") == tiles
+    expected = report(problem, solution, tiles=True).figures["map"].layout.images
+    assert tiles == [im.source for im in expected]
+    counts = _open(offline_browser, page, artifacts, "latlon-tiles-offline", tiles=tuple(tiles), offline=True)
+    assert counts["r0-map"]["tiles"] == tiles
+    _check_report(counts, "r0", problem, solution)
+
+
+def _png(size_px: int, rgb: tuple[int, int, int]) -> bytes:
+    """A square PNG of one colour."""
+    def chunk(kind: bytes, data: bytes) -> bytes:
+        return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))
+
+    rows = b"".join(b"\x00" + bytes(rgb) * size_px for _ in range(size_px))
+    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", size_px, size_px, 8, 2, 0, 0, 0))
+            + chunk(b"IDAT", zlib.compress(rows)) + chunk(b"IEND", b""))
+
+
+class _Tiles(http.server.BaseHTTPRequestHandler):
+    """A tile server on the loopback: every /z/x/y.png is one pale green 256 px tile; the paths asked for are kept."""
+
+    png = _png(256, (200, 225, 200))
+    asked: list[str] = []
+
+    def do_GET(self):
+        type(self).asked.append(self.path)
+        self.send_response(200)
+        self.send_header("Content-Type", "image/png")
+        self.send_header("Content-Length", str(len(self.png)))
+        self.end_headers()
+        self.wfile.write(self.png)
+
+    def log_message(self, *args):
+        pass
+
+
+def test_tiles_load_where_they_can_be_fetched(tmp_path, browser, artifacts):
+    problem = load_problem(_latlon_problem(tmp_path), drones=2)
+    solution = Solution((0, 3, 8, 6, 9), (Sortie(1, 0, (2,), 3), Sortie(2, 3, (5,), 6)))
+    _Tiles.asked.clear()
+    server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), _Tiles)
+    threading.Thread(target=server.serve_forever, daemon=True).start()
+    try:
+        template = f"http://127.0.0.1:{server.server_address[1]}/{{z}}/{{x}}/{{y}}.png"
+        rep = report(problem, solution, tiles=template)
+        page = write_html(tmp_path / "served.html", rep)
+        tiles = tuple(im.source for im in rep.figures["map"].layout.images)
+        counts = _open(browser, page, artifacts, "latlon-tiles-served", tiles=tiles)
+    finally:
+        server.shutdown()
+        server.server_close()
+    assert len(tiles) > 1 and sorted(_Tiles.asked) == sorted(urlsplit(u).path for u in tiles)
+    assert counts["r0-map"]["tiles"] == list(tiles)
+    _check_report(counts, "r0", problem, solution)
+    assert rep.figures["map"].layout.annotations[-1].text == f"map tiles: 127.0.0.1:{server.server_address[1]}"
+
+
+def test_map_tiles_on_a_problem_in_metres_keeps_the_plain_map(tmp_path, capsys):
+    sol, page = tmp_path / "plan.json", tmp_path / "xy.html"
+    _cli(capsys, "solve", SMALL, "--iterations", 5, "--quiet", "--out", sol)
+    capsys.readouterr()
+    assert main(["show", str(SMALL), "--solution", str(sol), "--html", str(page), "--map-tiles"]) == 0
+    err = capsys.readouterr().err
+    assert "note: --map-tiles: problem small-8 has no latitude/longitude coordinates" in err
+    assert _tile_urls(page) == []
+    assert main(["show", str(SMALL), "--solution", str(sol), "--map-tiles"]) == 0
+    assert "note: --map-tiles has no effect without --html" in capsys.readouterr().err
+
+
+def test_compare_with_map_tiles(tmp_path, capsys):
+    path = _latlon_problem(tmp_path)
+    page = tmp_path / "compare.html"
+    doc = _cli(capsys, "compare", path, "--energy", "linear,fixed-time", "--time-limit", 0.3, "--html", page,
+               "--map-tiles")
+    assert len(doc["evaluations"]) == 4
+    tiles = _tile_urls(page)
+    # the side-by-side maps (the same tiles under each of the two plans), then each plan's own map
+    problem = load_problem(path, energy="linear")
+    single = [im.source for im in report(problem, read_solution_from(doc["plans"]["linear"]), tiles=True)
+              .figures["map"].layout.images]
+    assert single and tiles[-2 * len(single):] == single * 2
+    pair = tiles[:-2 * len(single)]
+    assert pair and len(pair) % 2 == 0 and pair[:len(pair) // 2] == pair[len(pair) // 2:]
