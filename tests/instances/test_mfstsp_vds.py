@@ -15,7 +15,8 @@ import pytest
 from truckdrone.energy.errors import FormatError, InputError, SolutionError
 from truckdrone.instances import detect_format, read_problem as read_any, read_solution as read_any_solution
 from truckdrone.instances.mfstsp import read_problem as read_mfstsp
-from truckdrone.instances.mfstsp_solution import read_solution, solution_with_speeds, write_solution
+from truckdrone.instances.mfstsp_solution import (check_against_problem, read_solution, solution_with_speeds,
+                                                  write_solution)
 from truckdrone.instances.mfstsp_vds import read_problem
 from truckdrone.routing.evaluate import evaluate
 from truckdrone.routing.problem import SPEED_POLICIES, Uav
@@ -161,18 +162,23 @@ def test_worked_example_speeds_and_energy():
 
 @pytest.fixture(scope="module")
 def vds_archive():
-    """(file, parsed file, evaluation) for every archived schedule; one problem read per (folder, type, policy)."""
+    """(file, parsed file, evaluation) for every archived schedule.
+
+    Each folder is read once per vehicle file, with all four UAVs; the file's
+    policy and UAV count are set on that problem.
+    """
     root = shared_path("data", "mfstsp_vds", "Problems")
     problems, results = {}, []
     for f in sorted(root.glob("*/tbl_solutions_*.csv")):
         sf = read_solution(f)
-        key = (f.parent, sf.vehicle_file, sf.speed_policy)
+        key = (f.parent, sf.vehicle_file)
         if key not in problems:
-            problems[key] = read_problem(f.parent, sf.vehicle_file, 4, speeds=sf.speed_policy)
-        full = problems[key]
+            problems[key] = read_problem(f.parent, sf.vehicle_file, 4)
+        full = problems[key].with_speed_policy(sf.speed_policy)
         problem = full.with_uavs(full.uavs[: sf.n_uavs])
-        record = read_any_solution(f, problem)
-        results.append((f, sf, evaluate(problem, record.solution)))
+        assert problem.uavs[0].type.speeds.policy == sf.speed_policy
+        check_against_problem(sf, problem)
+        results.append((f, sf, evaluate(problem, solution_with_speeds(sf, problem))))
     return results
 
 
