@@ -29,6 +29,8 @@ BENCHMARKS = {
     "energy-checks": "truckdrone.benchmarks.energy_checks",
     "tspd-agatz": "truckdrone.benchmarks.tspd_agatz",
     "report-render": "truckdrone.benchmarks.report_render",
+    "mfstsp-vds": "truckdrone.benchmarks.mfstsp_vds",
+    "speed-models": "truckdrone.benchmarks.speed_models",
 }
 """Benchmark name → module."""
 

@@ -42,7 +42,7 @@ def add_parser(sub) -> None:
 
 
 def _problem_for(args, solution_path: Path):
-    """The problem for one solution file; an mFSTSP tbl_solutions file names its vehicles and drones."""
+    """The problem for one solution file; a tbl_solutions file names its vehicles, drones and speed policy."""
     vehicles, drones = args.vehicles, args.drones
     if not Path(args.problem).exists():
         from truckdrone.energy.errors import FormatError
@@ -51,8 +51,12 @@ def _problem_for(args, solution_path: Path):
     implied = solution_problem_options(solution_path)
     vehicles = vehicles or implied.get("vehicles")
     drones = drones or implied.get("n_uavs")
-    return load_problem(args.problem, args.format, vehicles, drones, args.energy, args.endurance_min, args.rules,
-                        drones_only=args.problem_kind == "multitrip", speeds=args.speeds)
+    speeds = args.speeds or implied.get("speeds")
+    fmt = args.format
+    if fmt == "auto" and implied.get("speeds"):   # a Raj & Murray VDS schedule: its folder has speed bounds
+        fmt = "mfstsp-vds"
+    return load_problem(args.problem, fmt, vehicles, drones, args.energy, args.endurance_min, args.rules,
+                        drones_only=args.problem_kind == "multitrip", speeds=speeds)
 
 
 def cmd_evaluate(args):

@@ -21,6 +21,12 @@ WH_TO_J = 3600.0
 """Watt-hours to joules."""
 
 
+ENERGY_TOL = 1e-8
+"""Relative tolerance of the battery check: a flight may use the usable energy × (1 + 1e-8).  Published
+schedules print times to 12 significant digits, so a sortie flown to the battery limit re-computes to within
+a few parts in 10⁹ of it (5 mJ of a 500 kJ battery, 30 µs of hover)."""
+
+
 def segment_energy_j(powers_w, durations_s) -> np.ndarray:
     """P·t of each segment [J]; a zero-length segment costs nothing even at infinite power."""
     powers = np.asarray(powers_w, dtype=float)
@@ -130,7 +136,7 @@ class Battery:
             Constant power [W] and duration [s] of each segment.
         """
         used = segment_energy_j(powers_w, durations_s).sum(axis=-1)
-        return used <= self.usable_j * (1 + 1e-12)
+        return used <= self.usable_j * (1 + ENERGY_TOL)
 
     def reserve_time_s(self, powers_w, durations_s, hover_power_w) -> np.ndarray:
         """Time [s] the remaining energy supplies ``hover_power_w`` [W] after the profile.
@@ -143,7 +149,7 @@ class Battery:
         hover = np.asarray(hover_power_w, dtype=float)
         with np.errstate(divide="ignore", invalid="ignore"):
             reserve = np.where(hover > 0, left / hover, np.inf)
-        return np.where(left >= -1e-12 * self.usable_j, np.maximum(reserve, 0.0), -np.inf)
+        return np.where(left >= -ENERGY_TOL * self.usable_j, np.maximum(reserve, 0.0), -np.inf)
 
 
 @dataclass(frozen=True)

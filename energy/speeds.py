@@ -61,6 +61,10 @@ def _lower_hull(x: np.ndarray, y: np.ndarray) -> np.ndarray:
 class SpeedCurve:
     """Energy per metre against pace for one payload, on the lower convex hull of a speed grid.
 
+    Speeds at which the model draws no finite power (a rotor speed limit)
+    are left out; a payload the drone cannot fly at any speed gets one vertex
+    of infinite energy per metre.
+
     Attributes
     ----------
     payload_kg : float
@@ -95,15 +99,18 @@ class SpeedCurve:
         n = max(int(np.ceil((max_speed_m_s - min_speed_m_s) / step_m_s)), 1) + 1
         v = np.linspace(max_speed_m_s, min_speed_m_s, n)
         epm = cruise_power_w(model, payload_kg, v) / v
-        if not np.all(np.isfinite(epm)):
-            raise SpecError("speed", f"model {model.name!r} gives no finite power at some speed in "
-                                     f"[{min_speed_m_s}, {max_speed_m_s}] m/s with {payload_kg} kg")
+        flyable = np.isfinite(epm)
+        if not flyable.any():   # e.g. a rotor speed limit below what this payload needs
+            return cls(float(payload_kg), np.array([max_speed_m_s]), np.array([np.inf]), np.zeros(0), 0.0)
+        v, epm = v[flyable], epm[flyable]
+        n = v.size
         pace = 1.0 / v
         hull = _lower_hull(pace, epm)
         mid_v = 2.0 / (pace[:-1] + pace[1:])
         mid_epm = cruise_power_w(model, payload_kg, mid_v) / mid_v
         chord = np.interp(0.5 * (pace[:-1] + pace[1:]), pace[hull], epm[hull])
-        loss = float(max(np.max(chord - mid_epm), 0.0)) if n > 1 else 0.0
+        gap = chord - mid_epm
+        loss = float(max(np.max(gap[np.isfinite(gap)], initial=0.0), 0.0))
         hv, he = v[hull], epm[hull]
         slopes = np.diff(he) / np.diff(1.0 / hv) if len(hull) > 1 else np.zeros(0)
         return cls(float(payload_kg), hv, he, slopes, loss)

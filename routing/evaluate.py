@@ -146,7 +146,8 @@ def check_structure(problem: Problem, solution: Solution, elsewhere: dict[int, i
 
 
 SPEED_TOL_M_S = 0.005
-"""How far a leg's speed may lie from its fixed policy's speed [m/s] (files round speeds to 0.01 m/s)."""
+"""How far a leg's speed may lie from its fixed policy's speed [m/s] (files round speeds to 0.01 m/s).
+A speed may exceed its bounds by 1e-6 of them (leg speeds recovered from times printed to 12 digits)."""
 
 
 def check_speeds(problem: Problem, sortie: Sortie) -> str | None:
@@ -165,7 +166,7 @@ def check_speeds(problem: Problem, sortie: Sortie) -> str | None:
     if not all(math.isfinite(v) and v > 0 for v in sortie.speeds_m_s):
         return f"leg speeds must be positive and finite, got {list(sortie.speeds_m_s)}"
     for leg, v in enumerate(sortie.speeds_m_s):
-        if not sp.min_m_s * (1 - 1e-9) <= v <= sp.max_m_s * (1 + 1e-9):
+        if not sp.min_m_s * (1 - 1e-6) <= v <= sp.max_m_s * (1 + 1e-6):
             return f"speeds: leg {leg + 1} at {v:.6g} m/s is outside [{sp.min_m_s:g}, {sp.max_m_s:g}] m/s"
     dtype = problem.uav(sortie.drone).type
     fixed = policy_speeds(problem, dtype, [np.array([n]) for n in sortie.stops])

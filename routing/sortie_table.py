@@ -14,6 +14,9 @@ from truckdrone.routing.problem import DroneType, Problem
 from truckdrone.routing.sorties import endurance_s, flight_time_s
 from truckdrone.routing.speeds import SortieSpeeds, policy_speeds
 
+_CHUNK = 200_000
+"""Sorties per frontier computation (bounds its memory to some hundred MB)."""
+
 
 class SortieTable:
     """Endurance windows and candidate masks of all single-customer sorties of one drone type.
@@ -50,12 +53,12 @@ class SortieTable:
         policy = dtype.speeds.policy if dtype.speeds is not None else None
         if policy in ("variable", "endurance"):
             flight = np.full((n, n, n), np.inf)
-            for i in range(n - 1):
-                j, k = np.nonzero(structural[i])
-                if j.size:
-                    frontier = SortieSpeeds(problem, dtype, [np.full(j.size, i), j, k])
-                    flight[i, j, k] = frontier.flight_s
-                    end[i, j, k] = frontier.window_s
+            i, j, k = np.nonzero(structural)
+            for a in range(0, i.size, _CHUNK):
+                part = slice(a, a + _CHUNK)
+                frontier = SortieSpeeds(problem, dtype, [i[part], j[part], k[part]])
+                flight[i[part], j[part], k[part]] = frontier.flight_s
+                end[i[part], j[part], k[part]] = frontier.window_s
         elif policy is not None:
             flight = np.full((n, n, n), np.inf)
             for i in range(n - 1):

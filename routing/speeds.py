@@ -34,9 +34,6 @@ from truckdrone.energy.speeds import SpeedCurve, max_range_speed_m_s
 from truckdrone.routing.problem import DroneType, Problem
 from truckdrone.routing.sorties import leg_payloads, route_flight_profile
 
-_BISECTIONS = 60
-
-
 @lru_cache(maxsize=4096)
 def _curve(model: EnergyModel, payload_kg: float, low: float, high: float) -> SpeedCurve:
     return SpeedCurve.build(model, payload_kg, low, high)
@@ -123,6 +120,8 @@ class SortieSpeeds:
         self._vertex_start = np.cumsum([0] + [c.speeds_m_s.size for c in curves])[:-1]
         self._speeds = np.concatenate([c.speeds_m_s for c in curves])
         self._epm = np.concatenate([c.epm_j_per_m for c in curves])
+        # every marginal power at which some leg changes its vertex, bracketed by all-fastest and all-slowest
+        self._marginals = np.unique(np.concatenate(slopes + [np.array([-self._clip, self._clip])]))
         self.flight_s, self.window_s, self._fast, self._slow = self._frontier()
 
     def grid_loss_j(self) -> np.ndarray:
@@ -145,48 +144,59 @@ class SortieSpeeds:
         v = self._speeds[g]
         d = self.distance_m[rows]
         cruise = np.where(d > 0, d / v, 0.0).sum(axis=-1)
-        energy = self.fixed_j[rows] + (d * self._epm[g]).sum(axis=-1)
+        energy = self.fixed_j[rows] + np.where(d > 0, d * self._epm[g], 0.0).sum(axis=-1)
         return cruise, energy, v
 
-    def _bisect(self, rows: np.ndarray, ok_lo: bool, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
-        """The marginal power where the energy crosses the budget, on the side that is within it."""
+    def _first_inside(self, rows: np.ndarray, lo: np.ndarray, hi: np.ndarray, rising: bool) -> np.ndarray:
+        """Binary search over the breakpoints ``self._marginals``: the index where the energy crosses the budget.
+
+        ``rising``: the energy rises from ``lo`` (within the budget) to ``hi``
+        (not): the last index within it.  Else it falls from ``lo`` (not) to
+        ``hi`` (within): the first index within it.  Between two breakpoints
+        every leg keeps its hull vertex, so the search is exact.
+        """
         budget = self.budget_j
-        for _ in range(_BISECTIONS):
-            mid = 0.5 * (lo + hi)
-            inside = self._at(mid, rows)[1] <= budget
-            if ok_lo:   # lo within budget, hi not: move lo up where mid is within
-                lo, hi = np.where(inside, mid, lo), np.where(inside, hi, mid)
-            else:       # hi within budget, lo not
-                lo, hi = np.where(inside, lo, mid), np.where(inside, mid, hi)
-        return lo if ok_lo else hi
+        lo, hi = lo.copy(), hi.copy()
+        for _ in range(int(np.ceil(np.log2(max(self._marginals.size, 2)))) + 1):
+            open_ = hi - lo > 1
+            if not open_.any():
+                break
+            mid = (lo + hi) // 2
+            inside = self._at(self._marginals[mid], rows)[1] <= budget
+            move_lo = open_ & (inside if rising else ~inside)
+            lo = np.where(move_lo, mid, lo)
+            hi = np.where(open_ & ~move_lo, mid, hi)
+        return lo if rising else hi
 
     def _frontier(self):
+        """Shortest flight, longest window and the marginal powers of both, for every sortie."""
+        marg = self._marginals
         n = self.fixed_s.shape[0]
-        fastest = np.full(n, -self._clip)
-        best = np.zeros(n)                       # marginal 0: least energy per metre on every leg
-        slow = self.hover_w.copy()               # marginal of hovering
-        _, e_fast, _ = self._at(fastest)
-        _, e_best, _ = self._at(best)
-        _, e_slow, _ = self._at(slow)
+        t_best = np.full(n, min(int(np.searchsorted(marg, 0.0, side="left")), marg.size - 1))
+        t_slow = np.minimum(np.searchsorted(marg, self.hover_w, side="left"), marg.size - 1)
+        _, e_fast, _ = self._at(np.full(n, marg[0]))
+        _, e_best, _ = self._at(marg[t_best])
+        _, e_slow, _ = self._at(marg[t_slow])
         budget = self.budget_j
         ok = e_best <= budget
-        fast = fastest.copy()
+        fast = np.zeros(n, dtype=int)
         need = ok & (e_fast > budget)
         if need.any():
             rows = np.flatnonzero(need)
-            fast[rows] = self._bisect(rows, False, fastest[rows], best[rows])
-        lam_slow = slow.copy()
+            fast[rows] = self._first_inside(rows, fast[rows], t_best[rows], rising=False)
+        slow = t_slow.copy()
         need = ok & (e_slow > budget)
         if need.any():
             rows = np.flatnonzero(need)
-            lam_slow[rows] = self._bisect(rows, True, best[rows], slow[rows])
-        t_fast, _, _ = self._at(fast)
-        t_slow, e_s, _ = self._at(lam_slow)
+            slow[rows] = self._first_inside(rows, t_best[rows], t_slow[rows], rising=True)
+        lam_fast, lam_slow = marg[fast], marg[slow]
+        cruise_fast, _, _ = self._at(lam_fast)
+        cruise_slow, e_s, _ = self._at(lam_slow)
         with np.errstate(divide="ignore", invalid="ignore"):
             reserve = np.where(self.hover_w > 0, (budget - e_s) / self.hover_w, np.inf)
-        flight = np.where(ok, self.fixed_s + t_fast, np.inf)
-        window = np.where(ok, self.fixed_s + t_slow + np.maximum(reserve, 0.0), -np.inf)
-        return flight, window, fast, lam_slow
+        flight = np.where(ok, self.fixed_s + cruise_fast, np.inf)
+        window = np.where(ok, self.fixed_s + cruise_slow + np.maximum(reserve, 0.0), -np.inf)
+        return flight, window, lam_fast, lam_slow
 
     # --- speeds for a window ------------------------------------------------------------------------
     def choose(self, k: int, window_s: float, policy: str = "variable") -> tuple[float, ...]:

@@ -53,7 +53,7 @@ def test_no_benchmark_looks_at_the_source_tree():
 def test_sample_is_inside_the_package_and_has_every_set_the_benchmarks_read():
     root = data.sample_root()
     assert root.parent == PACKAGE
-    for name in ("mfstsp", "murray_chu_fstsp", "cheng_drp_a"):
+    for name in ("mfstsp", "murray_chu_fstsp", "cheng_drp_a", "mfstsp_vds"):
         spec = data.SETS[name]
         assert (root / spec.folder / spec.marker).exists()
     archive = pd.read_csv(root / "mfstsp" / "performance_summary_archive.csv")
@@ -129,6 +129,8 @@ QUICK = {
     "multitrip-cheng": ["--exact-limit", "20", "--heuristic-limit", "2"],
     "report-render": ["--customers", "8", "--time-limit", "1", "--repeats", "1"],
     "tspd-agatz": ["--time-limit", "0.5"],
+    "mfstsp-vds": ["--time-limit", "0.2", "--workers", "1", "--policies", "variable"],
+    "speed-models": ["--models", "mfstsp-nonlinear,rh"],
 }
 """Options of the --quick runs below: short searches (the sample, not the limits, is under test)."""
 SLOW = ("exact", "multitrip")

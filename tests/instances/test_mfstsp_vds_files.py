@@ -207,9 +207,8 @@ def test_archive_makespans_reproduced(vds_archive):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="the evaluator has no tolerance for the print rounding of the archive's "
-                                       "12-digit times: recovered speeds exceed vmax by up to 5e-9 relative and "
-                                       "battery-limited sorties by up to 3e-4 J")
 def test_archive_all_feasible_at_their_speeds(vds_archive):
+    """Every archived sortie is energy-feasible at its own speeds, within the print rounding of 12-digit times
+    (speeds up to 5e-9 above the maximum, battery-limited sorties up to 3e-4 J over: ``energy.specs.ENERGY_TOL``)."""
     infeasible = [(f.parent.name, f.name, ev.violations) for f, _, ev in vds_archive if not ev.feasible]
     assert infeasible == []

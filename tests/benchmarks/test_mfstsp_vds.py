@@ -1,0 +1,41 @@
+"""The mfstsp-vds benchmark and the speed-models study on the packaged sample (``--quick``)."""
+
+from __future__ import annotations
+
+import math
+
+from truckdrone.benchmarks import mfstsp_vds, speed_models
+from truckdrone.benchmarks.data import sample_root
+
+
+def test_archive_table_reads_every_row():
+    archive = mfstsp_vds.read_archive(sample_root() / "mfstsp_vds" / "performance_summary_archive.csv")
+    assert len(archive) == 4 * 4 * 3
+    ofv, runtime = archive[("20191230T145624016194", 104, 2, "variable")]
+    assert ofv == 4575.928263 and runtime > 0
+
+
+def test_quick_benchmark_pairs_every_run_with_its_archived_policy(tmp_path):
+    runs = mfstsp_vds.run(quick=True, out=tmp_path, workers=1)
+    assert len(runs) == 2 * 3                     # types 102 and 104, 2 UAVs, three policies
+    assert all(r.feasible and r.archive_s is not None and math.isfinite(r.gap_pct) for r in runs)
+    for r in runs:
+        if r.policy == "maximum" and r.drone_customers:
+            assert r.mean_speed_loaded_m_s == r.vehicle % 100 * 10      # every leg at the type's maximum
+    cells = mfstsp_vds.cells(runs)
+    assert {c["policy"] for c in cells} == set(mfstsp_vds.POLICIES)
+    text = (tmp_path / "mfstsp_vds.md").read_text()
+    assert "| 10 | 104 | 2 | 1 |" in text and "infeasible plans: 0" in text
+
+
+def test_quick_study_judges_each_plan_under_each_model(tmp_path):
+    models = ("mfstsp-nonlinear", "r3", "baek")
+    tables = speed_models.run(models=models, quick=True, out=tmp_path)
+    plans, legs, cross = tables["plans"], tables["legs"], tables["cross"]
+    assert len(plans) == len(models) * 3 and plans.feasible.all()
+    assert len(cross) == len(models) ** 2
+    own = cross[cross.plan_model == cross.judge_model]
+    assert own.feasible_at_its_speeds.all()
+    assert set(legs.model) <= set(models) and (legs.speed_m_s > 0).all()
+    for name in ("speed_models.md", "speed_vs_payload_and_length.png", "makespan_per_policy_and_model.png"):
+        assert (tmp_path / name).stat().st_size > 0
