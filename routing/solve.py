@@ -16,6 +16,7 @@ Every returned plan is re-checked by :func:`truckdrone.routing.evaluate.evaluate
 from __future__ import annotations
 
 import math
+import time
 from dataclasses import replace
 
 from truckdrone.energy.errors import InputError
@@ -29,7 +30,7 @@ from truckdrone.routing.multitrip import solve as solve_trips
 from truckdrone.routing.problem import Problem
 from truckdrone.routing.result import Result
 from truckdrone.routing.solution import Solution
-from truckdrone.routing.stop import MaxRuntime, StoppingCriterion
+from truckdrone.routing.stop import MaxRuntime, Phase, StoppingCriterion
 from truckdrone.routing.views import based_part, lift_trips
 
 METHODS = ("heuristic", "exact")
@@ -91,7 +92,49 @@ def _dispatch(problem, stop, method, seed, initial, progress, clock) -> Result:
         return solve_truck_exact(problem, time_limit_s=clock, warm_start=initial, seed=seed, stop=stop)
     if giant_tour_fits(problem):
         return solve_tspd(problem, stop=stop, seed=seed, initial=initial, progress=progress)
+    if all(u.type.speeds is not None and u.type.speeds.policy in CHOSEN for u in problem.carried):
+        return _chosen_speeds(problem, stop, seed, initial, progress)
     return solve_truck(problem, stop=stop, seed=seed, initial=initial, progress=progress)
+
+
+CHOSEN = ("variable", "endurance")
+"""Speed policies under which the planner chooses the speeds."""
+
+SPEED_STARTS = (("maximum-range", 0.25), ("maximum", 0.25))
+"""Fixed speed policies searched first under a chosen one, with their shares of the run."""
+
+
+def _chosen_speeds(problem: Problem, stop: StoppingCriterion, seed: int, initial: Solution | None,
+                   progress) -> Result:
+    """The truck heuristic when the speeds are chosen: fixed-speed starts, then the chosen-speed search.
+
+    The search first plans at the maximum-range and at the maximum speeds (a
+    quarter of the run each; Raj & Murray's two initial speed sets play the
+    same part), keeps the better of the two plans under the chosen policy and
+    searches on from it for the rest of the run.  A plan at fixed speeds is a
+    plan at chosen ones, so the result is never worse than its starts.
+    """
+    started = time.perf_counter()
+    stop.start()
+    best, best_span, runs = initial, math.inf, []
+    if initial is not None:
+        best_span = evaluate(problem, initial).makespan_s
+    begin = 0.0
+    for policy, share in SPEED_STARTS:
+        phase = Phase(stop, begin, begin + share)
+        begin += share
+        res = solve_truck(problem.with_speed_policy(policy), stop=phase, seed=seed, initial=initial)
+        runs.append(res)
+        if res.solution is None:
+            continue
+        free = replace(res.solution, sorties=tuple(s.with_speeds(None) for s in res.solution.sorties))
+        span = evaluate(problem, free).makespan_s
+        if span < best_span - 1e-9:
+            best, best_span = free, span
+    final = solve_truck(problem, stop=Phase(stop, begin, 1.0), seed=seed, initial=best, progress=progress)
+    iterations = sum(r.statistics.iterations for r in runs) + final.statistics.iterations
+    return replace(final, runtime_s=time.perf_counter() - started,
+                   statistics=replace(final.statistics, iterations=iterations))
 
 
 def _name_speeds(problem: Problem, result: Result) -> Result:
