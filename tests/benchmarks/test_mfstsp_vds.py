@@ -4,8 +4,11 @@ from __future__ import annotations
 
 import math
 
+import pytest
+
 from truckdrone.benchmarks import mfstsp_vds, speed_models
 from truckdrone.benchmarks.data import sample_root
+from tests.conftest import shared_path
 
 
 def test_archive_table_reads_every_row():
@@ -39,3 +42,23 @@ def test_quick_study_judges_each_plan_under_each_model(tmp_path):
     assert set(legs.model) <= set(models) and (legs.speed_m_s > 0).all()
     for name in ("speed_models.md", "speed_vs_payload_and_length.png", "makespan_per_policy_and_model.png"):
         assert (tmp_path / name).stat().st_size > 0
+
+
+@pytest.mark.slow
+def test_archived_maximum_at_40_m_s_is_optimal_for_10_customers():
+    """Type 104 (40 m/s), policy maximum, 10 customers: the archive is optimal on all six problems for
+    1-4 UAVs, so no plan can have a mean below the archived one in these four cells."""
+    from truckdrone.benchmarks.mfstsp_archive import problems_by_size
+    from truckdrone.instances.mfstsp_vds import read_problem
+    from truckdrone.routing.solve import solve
+    from truckdrone.routing.stop import MaxRuntime
+
+    root = shared_path("data", "mfstsp_vds")
+    archive = mfstsp_vds.read_archive(root / "performance_summary_archive.csv")
+    folders = problems_by_size(root / "Problems")[10]
+    assert len(folders) == 6
+    for folder in folders:
+        for k in (1, 2, 3, 4):
+            res = solve(read_problem(folder, 104, k, speeds="maximum"), MaxRuntime(120), method="exact")
+            assert res.status == "optimal", (folder.name, k)
+            assert res.objective_s == pytest.approx(archive[(folder.name, 104, k, "maximum")][0], abs=1e-3)
