@@ -26,14 +26,16 @@ class SortieTable:
     each launch node i.  Under a speed policy (:class:`routing.problem.Speeds`)
     the legs fly at the policy's speeds; under a chosen one (``variable``,
     ``endurance``) ``flight`` is the shortest flight and ``end`` the longest
-    window the battery allows at any speeds (:class:`routing.speeds.SortieSpeeds`).  ``candidate[i, j, k]`` applies the structural rules of
+    window the battery allows at any speeds (:class:`routing.speeds.SortieSpeeds`; with ``relaxed``, its
+    bounds over continuous speeds).  ``candidate[i, j, k]`` applies the structural rules of
     ``docs/rules.md`` §"Sorties", capacity, eligibility and energy (End ≥ flight,
     or the rule's own endurance test).
     """
 
-    def __init__(self, problem: Problem, dtype: DroneType):
+    def __init__(self, problem: Problem, dtype: DroneType, relaxed: bool = False):
         self.problem = problem
         self.dtype = dtype
+        self.relaxed = relaxed
         n = problem.parcel_kg.shape[0]
         c1 = problem.end_depot
         idx = np.arange(n)
@@ -56,7 +58,7 @@ class SortieTable:
             i, j, k = np.nonzero(structural)
             for a in range(0, i.size, _CHUNK):
                 part = slice(a, a + _CHUNK)
-                frontier = SortieSpeeds(problem, dtype, [i[part], j[part], k[part]])
+                frontier = SortieSpeeds(problem, dtype, [i[part], j[part], k[part]], relaxed)
                 flight[i[part], j[part], k[part]] = frontier.flight_s
                 end[i[part], j[part], k[part]] = frontier.window_s
         elif policy is not None:
@@ -86,15 +88,15 @@ class SortieTable:
         return end >= flight - 1e-9
 
 
-_TABLES: dict[tuple[int, int], SortieTable] = {}
+_TABLES: dict[tuple[int, int, bool], SortieTable] = {}
 
 
-def sortie_table(problem: Problem, dtype: DroneType) -> SortieTable:
-    """The (cached) :class:`SortieTable` of ``dtype`` in ``problem``."""
-    key = (id(problem), id(dtype))
+def sortie_table(problem: Problem, dtype: DroneType, relaxed: bool = False) -> SortieTable:
+    """The (cached) :class:`SortieTable` of ``dtype`` in ``problem`` (``relaxed``: see :class:`SortieTable`)."""
+    key = (id(problem), id(dtype), relaxed)
     table = _TABLES.get(key)
     if table is None or table.problem is not problem or table.dtype is not dtype:
         if len(_TABLES) > 32:
             _TABLES.clear()
-        table = _TABLES[key] = SortieTable(problem, dtype)
+        table = _TABLES[key] = SortieTable(problem, dtype, relaxed)
     return table

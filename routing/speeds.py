@@ -84,9 +84,15 @@ class SortieSpeeds:
         Shortest take-off-to-touchdown time the battery allows [s]; ``inf`` if none.
     window_s : ndarray (N,)
         Longest take-off-to-touchdown window the battery allows [s]; ``-inf`` if none.
+    relaxed : bool
+        Instead, bounds over all continuous speeds: the battery grows by the
+        most continuous speeds can save over the grid (:meth:`grid_loss_j`)
+        and each leg may mix the two hull vertices around its marginal power,
+        so that ``flight_s`` is at most and ``window_s`` at least what any
+        speeds achieve (used for the proof of :func:`routing.fstsp.exact.solve_exact`).
     """
 
-    def __init__(self, problem: Problem, dtype: DroneType, stops: Sequence):
+    def __init__(self, problem: Problem, dtype: DroneType, stops: Sequence, relaxed: bool = False):
         sp = dtype.speeds
         if sp is None:
             raise SpecError("speeds", f"drone type {dtype.name!r} has no speed bounds")
@@ -105,7 +111,6 @@ class SortieSpeeds:
         power = model.segment_power_w(profile)
         self.fixed_j = np.where(fixed, segment_energy_j(power, profile.duration_s), 0.0).sum(axis=-1)
         self.hover_w = np.broadcast_to(model.hover_power_w(profile.final_payload_kg), (n,)).astype(float)
-        self.budget_j = float(dtype.battery.usable_j)
         keys, idx = _payload_keys(payloads)
         curves = [_curve(model, float(m), sp.min_m_s, sp.max_m_s) for m in keys]
         self.curves = curves
@@ -122,6 +127,8 @@ class SortieSpeeds:
         self._epm = np.concatenate([c.epm_j_per_m for c in curves])
         # every marginal power at which some leg changes its vertex, bracketed by all-fastest and all-slowest
         self._marginals = np.unique(np.concatenate(slopes + [np.array([-self._clip, self._clip])]))
+        self.relaxed = relaxed
+        self.budget_j = np.full(n, float(dtype.battery.usable_j)) + (self.grid_loss_j() if relaxed else 0.0)
         self.flight_s, self.window_s, self._fast, self._slow = self._frontier()
 
     def grid_loss_j(self) -> np.ndarray:
@@ -155,7 +162,7 @@ class SortieSpeeds:
         ``hi`` (within): the first index within it.  Between two breakpoints
         every leg keeps its hull vertex, so the search is exact.
         """
-        budget = self.budget_j
+        budget = self.budget_j[rows]
         lo, hi = lo.copy(), hi.copy()
         for _ in range(int(np.ceil(np.log2(max(self._marginals.size, 2)))) + 1):
             open_ = hi - lo > 1
@@ -190,13 +197,33 @@ class SortieSpeeds:
             rows = np.flatnonzero(need)
             slow[rows] = self._first_inside(rows, t_best[rows], t_slow[rows], rising=True)
         lam_fast, lam_slow = marg[fast], marg[slow]
-        cruise_fast, _, _ = self._at(lam_fast)
+        cruise_fast, e_f, _ = self._at(lam_fast)
         cruise_slow, e_s, _ = self._at(lam_slow)
         with np.errstate(divide="ignore", invalid="ignore"):
             reserve = np.where(self.hover_w > 0, (budget - e_s) / self.hover_w, np.inf)
+        window_slow = cruise_slow + np.maximum(reserve, 0.0)
+        if self.relaxed:
+            cruise_fast, window_slow = self._mixed(fast, slow, t_slow, cruise_fast, e_f, cruise_slow, e_s,
+                                                   window_slow)
         flight = np.where(ok, self.fixed_s + cruise_fast, np.inf)
-        window = np.where(ok, self.fixed_s + cruise_slow + np.maximum(reserve, 0.0), -np.inf)
+        window = np.where(ok, self.fixed_s + window_slow, -np.inf)
         return flight, window, lam_fast, lam_slow
+
+    def _mixed(self, fast, slow, t_slow, cruise_fast, e_fast, cruise_slow, e_slow, window_slow):
+        """Shortest cruise and longest window when a leg may mix its two hull vertices (``relaxed``)."""
+        marg, budget = self._marginals, self.budget_j
+        before = np.maximum(fast - 1, 0)                      # one step faster: over the budget
+        c_b, e_b, _ = self._at(marg[before])
+        with np.errstate(divide="ignore", invalid="ignore"):
+            share = np.clip((budget - e_fast) / (e_b - e_fast), 0.0, 1.0)
+        cruise_fast = np.where((fast > 0) & (e_b > e_fast), cruise_fast + share * (c_b - cruise_fast), cruise_fast)
+        after = np.minimum(slow + 1, marg.size - 1)           # one step slower: over the budget or past hovering
+        c_a, e_a, _ = self._at(marg[after])
+        with np.errstate(divide="ignore", invalid="ignore"):
+            share = np.clip((budget - e_slow) / (e_a - e_slow), 0.0, 1.0)
+        mixed = cruise_slow + share * (c_a - cruise_slow)
+        usable = (after <= t_slow) & (e_a > budget) & (c_a > cruise_slow)
+        return cruise_fast, np.where(usable, np.maximum(window_slow, mixed), window_slow)
 
     # --- speeds for a window ------------------------------------------------------------------------
     def choose(self, k: int, window_s: float, policy: str = "variable") -> tuple[float, ...]:
@@ -213,7 +240,7 @@ class SortieSpeeds:
         cruise, energy, speeds = self._at(marg, np.repeat(row, marg.size))
         spare = window_s - self.fixed_s[k] - cruise
         total = energy + self.hover_w[k] * np.maximum(spare, 0.0)
-        ok = (spare >= -1e-9) & (total <= self.budget_j * (1 + 1e-12))
+        ok = (spare >= -1e-9) & (total <= self.budget_j[k] * (1 + 1e-12))
         if not ok.any():
             return tuple(float(v) for v in self._at(self._fast[row], row)[2][0])
         cand = np.flatnonzero(ok)

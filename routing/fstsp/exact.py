@@ -55,7 +55,7 @@ DEFAULT_SCALE = 1000.0
 def solve_exact(problem: Problem, time_limit_s: float = 60.0, warm_start=None,
                 log: Callable[[str], None] | None = None, *, scale: float = DEFAULT_SCALE,
                 method: str = "auto", workers: int | None = None, seed: int = 0,
-                stop: StoppingCriterion | None = None) -> Result:
+                stop: StoppingCriterion | None = None, relaxed_speeds: bool = False) -> Result:
     """Solve an FSTSP / mFSTSP to proven optimality, or as far as the time limit allows.
 
     Parameters
@@ -85,6 +85,13 @@ def solve_exact(problem: Problem, time_limit_s: float = 60.0, warm_start=None,
     stop : StoppingCriterion, optional
         Also end the CP-SAT search once ``stop`` has no time left (e.g. a set
         :class:`~routing.stop.Interrupt`); checked ten times a second.
+    relaxed_speeds : bool
+        For drone types whose speeds are chosen (``docs/speeds.md``): let
+        CP-SAT plan with the sortie windows of *continuous* speeds, bounded
+        from the speed grid by its loss, so that ``bound_s`` bounds the
+        makespan over all speeds while the plan stays one at grid speeds.
+        The gap between the two is the most the 0.01-m/s speed grid can lose;
+        ``"optimal"`` then says it loses nothing.  CP-SAT only.
 
     Returns
     -------
@@ -104,7 +111,7 @@ def solve_exact(problem: Problem, time_limit_s: float = 60.0, warm_start=None,
         raise InputError(f"time_limit_s: expected a non-negative number of seconds, got {time_limit_s!r}")
     say = log or (lambda _msg: None)
     deadline = start + float(time_limit_s)
-    types = drone_types(problem)
+    types = drone_types(problem, relaxed_speeds)
     exact_model.check_rules(problem.rules, types)
     trace: list[tuple[float, float]] = []
     best_sol, best_eval = None, None
@@ -127,7 +134,9 @@ def solve_exact(problem: Problem, time_limit_s: float = 60.0, warm_start=None,
         offer(getattr(warm_start, "solution", warm_start), "warm start")
     bound = min(chain_lower_bound(problem, _chain_cost(problem)), best_eval.makespan_s)
     closed, branches = False, 0
-    use_dp = method == "dp" or (method == "auto" and exact_dp.supports(problem))
+    if relaxed_speeds and method == "dp":
+        raise InputError("relaxed_speeds: the bound over continuous speeds needs method cp-sat")
+    use_dp = not relaxed_speeds and (method == "dp" or (method == "auto" and exact_dp.supports(problem)))
     if use_dp and deadline > time.perf_counter():
         found = exact_dp.solve_dp(problem, deadline)
         if found is None:

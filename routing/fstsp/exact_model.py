@@ -95,14 +95,18 @@ class TypeData:
     recovery_s: float
 
 
-def drone_types(problem: Problem) -> list[TypeData]:
-    """Group the fleet by drone type, with each type's candidate sorties (i, j, k)."""
+def drone_types(problem: Problem, relaxed_speeds: bool = False) -> list[TypeData]:
+    """Group the fleet by drone type, with each type's candidate sorties (i, j, k).
+
+    ``relaxed_speeds``: chosen-speed types get the sortie table's bounds over
+    continuous speeds (:class:`routing.sortie_table.SortieTable` ``relaxed``).
+    """
     groups: dict[int, TypeData] = {}
     n = problem.truck_time_s.shape[0]
     for u in problem.uavs:
         key = id(u.type)
         if key not in groups:
-            table = sortie_table(problem, u.type)
+            table = sortie_table(problem, u.type, relaxed_speeds)
             cand = [tuple(int(v) for v in ijk) for ijk in np.argwhere(table.candidate)]
             launch = np.array([problem.launch_time_s(u.type, node) for node in range(n)])
             groups[key] = TypeData(u.type, [], cand, {s: float(table.flight[s]) for s in cand},

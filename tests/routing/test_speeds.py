@@ -251,3 +251,33 @@ def test_cli_speeds(tmp_path, capsys):
                                                       for u in tab.uavs]))
     assert main(["solve", str(tmp_path / "t.json"), "--speeds", "variable", "--iterations", "5", "--quiet"]) == 2
     assert "error: --speeds variable" in capsys.readouterr().err
+
+
+def test_exact_proves_what_the_speed_grid_loses():
+    """With a small battery the speeds are bound by energy; the bound over continuous speeds meets the
+    optimum at grid speeds, so the 0.01-m/s grid loses nothing here (up to the model's time rounding)."""
+    from truckdrone.energy import preset
+    from truckdrone.routing.fstsp.exact import solve_exact
+
+    rng = np.random.default_rng(11)
+    m = Model()
+    m.add_depot(0, 0)
+    for _ in range(6):
+        m.add_customer(*rng.uniform(-4000, 4000, 2), parcel_kg=float(rng.uniform(0.2, 2.0)), truck_service_s=30)
+    m.add_truck(speed_m_s=8)
+    b = preset("matternet-m2").battery
+    m.add_drone_type("matternet-m2", energy="mfstsp-nonlinear", launch_time_s=60, recovery_time_s=30,
+                     service_time_s=60, speeds=Speeds(2.0, 30.0, "variable"),
+                     battery=dataclasses.replace(b, capacity_j=0.25 * b.capacity_j))
+    p = m.data()
+    grid = solve_exact(p, 60)
+    relaxed = solve_exact(p, 60, relaxed_speeds=True)
+    assert grid.status == relaxed.status == "optimal"
+    assert relaxed.bound_s <= grid.objective_s + 1e-9
+    assert grid.objective_s - relaxed.bound_s < 0.01
+    tables = [SortieSpeeds(p, p.uavs[0].type, STOPS6, relaxed=r) for r in (False, True)]
+    assert np.all(tables[1].flight_s <= tables[0].flight_s + 1e-9)
+    assert np.all(tables[1].window_s >= tables[0].window_s - 1e-9)
+
+
+STOPS6 = [np.array([0, 0, 1, 2]), np.array([1, 2, 3, 4]), np.array([2, 3, 4, 7])]
