@@ -42,7 +42,7 @@ from truckdrone.energy import Drone, Environment
 from truckdrone.energy.errors import InputError
 from truckdrone.instances.atomic import write_text_atomic
 from truckdrone.energy.errors import FormatError, SolutionError
-from truckdrone.instances.fields import parse_number
+from truckdrone.instances.fields import parse_number, read_text
 from truckdrone.instances.model_spec import make_model
 from truckdrone.routing.problem import DroneType, Problem, Rules, Uav
 from truckdrone.routing.solution import Solution, Sortie
@@ -104,15 +104,6 @@ def _strip_comments(path: Path, text: str) -> list[str]:
         pos = stop + 2
 
 
-def _read_text(path: Path) -> str:
-    if not path.is_file():
-        raise FormatError(path, "no such file")
-    try:
-        return path.read_text(encoding="utf-8-sig")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise FormatError(path, f"cannot be read ({exc})") from None
-
-
 def _head(path: Path) -> str:
     """The first 4 KiB of a file without its comments, cut at an unclosed one; empty if unreadable."""
     try:
@@ -159,7 +150,7 @@ def read_instance(path) -> AgatzInstance:
         Naming the file, the line and the field that is wrong.
     """
     path = Path(path)
-    lines = _strip_comments(path, _read_text(path))
+    lines = _strip_comments(path, read_text(path))
     tokens: list[tuple[int, str]] = []
     max_fly, no_visit, max_fly_line = math.inf, [], None
     for no, raw in enumerate(lines, start=1):
@@ -171,7 +162,7 @@ def read_instance(path) -> AgatzInstance:
                     raise FormatError(path, "expected '#MAXFLY <distance>'", no, "MAXFLY")
                 if max_fly_line is not None:
                     raise FormatError(path, f"second #MAXFLY line (the first is line {max_fly_line})", no, "MAXFLY")
-                max_fly, max_fly_line = parse_number(path, no, "MAXFLY", f[1]), no
+                max_fly, max_fly_line = parse_number(path, no, "MAXFLY", f[1], allow_infinity=True), no
                 if not max_fly > 0:
                     raise FormatError(path, f"the flying distance limit must be positive, got {f[1]}", no, "MAXFLY")
             elif f[0] == "#NOVISIT":
@@ -189,7 +180,7 @@ def read_instance(path) -> AgatzInstance:
     truck = parse_number(path, tokens[0][0], header[0], tokens[0][1])
     drone = parse_number(path, tokens[1][0], header[1], tokens[1][1])
     for value, (no, _), field in ((truck, tokens[0], header[0]), (drone, tokens[1], header[1])):
-        if not (math.isfinite(value) and value > 0):
+        if not value > 0:
             raise FormatError(path, f"must be a positive finite number, got {value}", no, field)
     n = parse_number(path, tokens[2][0], header[2], tokens[2][1], int)
     if n < 2:
@@ -206,11 +197,7 @@ def read_instance(path) -> AgatzInstance:
     xy, names = [], []
     for i in range(n):
         (lx, x), (ly, y), (_, name) = body[3 * i: 3 * i + 3]
-        point = (parse_number(path, lx, f"x of node {i}", x), parse_number(path, ly, f"y of node {i}", y))
-        for value, no, axis in ((point[0], lx, "x"), (point[1], ly, "y")):
-            if not math.isfinite(value):
-                raise FormatError(path, f"coordinate must be finite, got {value}", no, f"{axis} of node {i}")
-        xy.append(point)
+        xy.append((parse_number(path, lx, f"x of node {i}", x), parse_number(path, ly, f"y of node {i}", y)))
         names.append(name)
     seen = set()
     for no, node in no_visit:
@@ -371,7 +358,7 @@ def read_solution(path, n_nodes: int | None = None) -> AgatzSolution:
         from the depot back to it.
     """
     path = Path(path)
-    text = _read_text(path)
+    text = read_text(path)
     lines = [(no, raw.split()) for no, raw in enumerate(_strip_comments(path, text), start=1) if raw.strip()]
     total = None
     for comment in re.finditer(r"/\*(.*?)\*/", text, flags=re.S):

@@ -28,7 +28,7 @@ import numpy as np
 
 from truckdrone.energy import get_model, preset as drone_preset
 from truckdrone.energy.errors import FormatError
-from truckdrone.instances.fields import parse_number
+from truckdrone.instances.fields import parse_number, read_text
 from truckdrone.routing.multitrip.problem import DroneClass, MultiTripProblem
 from truckdrone.routing.problem import Problem
 from truckdrone.routing.views import problem_of
@@ -82,9 +82,7 @@ def read_cheng(path, n_drones: int | None = None, objective: tuple[str, ...] = (
         Metres per coordinate unit.
     """
     path = Path(path)
-    if not path.is_file():
-        raise FormatError(path, "no such file")
-    lines = path.read_text().splitlines()
+    lines = read_text(path).splitlines()
     header, rows = {}, []
     for no, raw in enumerate(lines, start=1):
         f = raw.split()

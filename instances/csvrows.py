@@ -5,20 +5,17 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Iterator
 
-from truckdrone.energy.errors import FormatError
+from truckdrone.instances.fields import read_text
 
 
 def rows(path: Path, comment: str = "%") -> Iterator[tuple[int, list[str]]]:
     """Yield ``(line_number, fields)`` of each non-empty, non-comment line.
 
     Fields are stripped; trailing empty fields (from trailing commas) are
-    dropped.  Undecodable bytes raise :class:`FormatError`.
+    dropped.  The text is read by :func:`instances.fields.read_text` (UTF-8,
+    a byte-order mark dropped, undecodable bytes a :class:`FormatError`).
     """
-    try:
-        text = Path(path).read_text(encoding="utf-8-sig")
-    except UnicodeDecodeError as exc:
-        raise FormatError(path, f"not a text file ({exc.reason})") from None
-    for number, line in enumerate(text.splitlines(), start=1):
+    for number, line in enumerate(read_text(path).splitlines(), start=1):
         stripped = line.strip()
         if not stripped or (comment and stripped.startswith(comment)):
             continue

@@ -24,7 +24,7 @@ from truckdrone.instances.json_write import PROBLEM_FORMAT, TRAVEL_KEYS, VERSION
 from truckdrone.instances.jsoncheck import Checker, load_json
 from truckdrone.routing.legs import with_end_depot
 from truckdrone.instances.model_spec import make_model, model_parameters, model_spec
-from truckdrone.routing.legs import METRICS, distance_m, drone_legs, truck_times_s
+from truckdrone.routing.legs import METRICS, distance_m, drone_legs, latlon_error, truck_times_s
 from truckdrone.routing.problem import SPEED_POLICIES, DroneType, Problem, Rules, Speeds, Uav
 
 __all__ = ["PROBLEM_FORMAT", "VERSION", "make_model", "model_spec", "override_fleet", "problem_from_dict",
@@ -140,8 +140,9 @@ def _nodes(ck: Checker, value, system: str):
                     ck.fail(f"{key}.{c}", "missing required key (the other coordinate is given)")
             x = ck.number(node[cx], f"{key}.{cx}", minimum=None)
             y = ck.number(node[cy], f"{key}.{cy}", minimum=None)
-            if system == "latlon" and not (-90 <= x <= 90 and -180 <= y <= 180):
-                ck.fail(f"{key}.{cx}", f"({x}, {y}) is not a latitude/longitude in degrees")
+            wrong = latlon_error(x, y) if system == "latlon" else None
+            if wrong:
+                ck.fail(f"{key}.{(cx, cy)[wrong[0]]}", wrong[1])
             coords.append((x, y))
         parcel.append(ck.number(node.get("parcel_kg", 0.0), f"{key}.parcel_kg"))
         service.append(ck.number(node.get("service_s", 0.0), f"{key}.service_s"))

@@ -10,25 +10,55 @@ from pathlib import Path
 import numpy as np
 
 from truckdrone.instances.atomic import write_text_atomic
+from truckdrone.instances.fields import read_text
 from truckdrone.energy.errors import FormatError
 
 
 def load_json(path) -> object:
-    """Parse the JSON file ``path``; syntax errors name its line."""
+    """Parse the JSON file ``path`` (read by :func:`instances.fields.read_text`: UTF-8, a byte-order mark dropped).
+
+    Syntax errors name the line; ``NaN``, ``Infinity`` and a number too large
+    for a double (``1e400``, which Python would read as infinity) are refused,
+    the last naming its key path and line.
+    """
     path = Path(path)
-    if not path.is_file():
-        raise FormatError(path, "no such file")
+    text = read_text(path)
+    overflowed: list[str] = []
+
+    def parse_float(literal: str) -> float:
+        value = float(literal)
+        if math.isinf(value):
+            overflowed.append(literal)
+        return value
+
     try:
-        text = path.read_text(encoding="utf-8")
-    except UnicodeDecodeError as exc:
-        raise FormatError(path, f"not a text file ({exc.reason})") from None
-    try:
-        return json.loads(text, parse_constant=_reject_constant)
+        doc = json.loads(text, parse_constant=_reject_constant, parse_float=parse_float)
     except json.JSONDecodeError as exc:
         raise FormatError(path, f"invalid JSON: {exc.msg} (column {exc.colno})", exc.lineno) from None
     except ValueError as exc:
         line = next((k for k, text in enumerate(text.splitlines(), 1) if _CONSTANT.search(text)), None)
         raise FormatError(path, str(exc), line) from None
+    if overflowed:
+        literal = overflowed[0]
+        number = re.compile(rf"(?<![\w.+-]){re.escape(literal)}(?![\w.])")
+        line = next((k for k, text in enumerate(text.splitlines(), 1) if number.search(text)), None)
+        raise FormatError(path, f"{literal} is too large for a number (the largest is about 1.8e308)", line,
+                          _infinite_key(doc))
+    return doc
+
+
+def _infinite_key(doc) -> str:
+    """Key path of the first infinite number of a parsed document, in document order."""
+    stack = [("", doc)]
+    while stack:
+        key, value = stack.pop()
+        if isinstance(value, float) and math.isinf(value):
+            return key or "(document)"
+        if isinstance(value, dict):
+            stack.extend(reversed([(_join(key, str(k)), v) for k, v in value.items()]))
+        elif isinstance(value, list):
+            stack.extend(reversed([(f"{key}[{i}]", v) for i, v in enumerate(value)]))
+    return "(document)"
 
 
 _CONSTANT = re.compile(r'(?<![\w"])(NaN|-?Infinity)(?![\w"])')
@@ -100,12 +130,21 @@ class Checker:
 
     def number(self, value, key: str, minimum: float | None = 0.0, positive: bool = False,
                null_is_inf: bool = False) -> float:
-        """A finite number (``null`` → ∞ when ``null_is_inf``), at least ``minimum`` (None: any)."""
+        """A finite number, at least ``minimum`` (None: any); NaN and ±∞ are refused.
+
+        With ``null_is_inf``, ``null`` (and +∞, as a default taken from a
+        dataclass field) is ∞.
+        """
         if value is None and null_is_inf:
             return math.inf
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             self.fail(key, f"must be a number, got {_kind(value)}")
-        value = float(value)
+        try:
+            value = float(value)
+        except OverflowError:
+            self.fail(key, "the integer is too large for a number (the largest is about 1.8e308)")
+        if not (math.isfinite(value) or (null_is_inf and value == math.inf)):
+            self.fail(key, f"must be a finite number, got {value}")
         if minimum is not None and value < minimum:
             self.fail(key, f"must be at least {minimum:g}, got {value:g}")
         if positive and value <= 0:

@@ -19,7 +19,7 @@ from truckdrone.energy.specs import LB_TO_KG
 from truckdrone.instances.csvrows import rows
 from truckdrone.energy.errors import FormatError
 from truckdrone.instances.fields import parse_number, require_file
-from truckdrone.routing.legs import haversine_m, with_end_depot
+from truckdrone.routing.legs import haversine_m, latlon_error, with_end_depot
 from truckdrone.routing.problem import DroneType, Problem, Rules, Uav
 
 """Earth radius of Murray & Raj's code [m] (``docs/formats.md`` §"Drone leg times")."""
@@ -101,10 +101,9 @@ def read_locations(path: Path) -> Locations:
         depot_seen |= ntype == 0
         la = parse_number(path, line, "latDeg", f[2])
         lo = parse_number(path, line, "lonDeg", f[3])
-        if not (-90 <= la <= 90):
-            raise FormatError(path, f"latitude {la} outside [-90, 90]", line, "latDeg")
-        if not (-180 <= lo <= 180):
-            raise FormatError(path, f"longitude {lo} outside [-180, 180]", line, "lonDeg")
+        wrong = latlon_error(la, lo)
+        if wrong:
+            raise FormatError(path, wrong[1], line, ("latDeg", "lonDeg")[wrong[0]])
         al = parse_number(path, line, "altMeters", f[4])
         w = parse_number(path, line, "parcelWtLbs", f[5])
         if ntype == 1 and w < 0:
@@ -129,6 +128,7 @@ def read_truck_times(path: Path, n_nodes: int) -> tuple[np.ndarray, np.ndarray]:
     path = require_file(Path(path), "tbl_truck_travel_data_PG.csv")
     tau = np.full((n_nodes, n_nodes), np.nan)
     dist = np.zeros((n_nodes, n_nodes))
+    first_line: dict[tuple[int, int], int] = {}
     for line, f in rows(path):
         if len(f) != 4:
             raise FormatError(path, f"expected 4 fields ({', '.join(TRUCK_FIELDS)}), got {len(f)}", line)
@@ -137,6 +137,10 @@ def read_truck_times(path: Path, n_nodes: int) -> tuple[np.ndarray, np.ndarray]:
         for name, node in ((TRUCK_FIELDS[0], i), (TRUCK_FIELDS[1], j)):
             if not 0 <= node < n_nodes:
                 raise FormatError(path, f"node {node} is not in tbl_locations.csv (0..{n_nodes - 1})", line, name)
+        if (i, j) in first_line:
+            raise FormatError(path, f"second row for the leg {i} → {j} (the first is line {first_line[i, j]})",
+                              line, TRUCK_FIELDS[0])
+        first_line[i, j] = line
         t = parse_number(path, line, TRUCK_FIELDS[2], f[2])
         if t < 0:
             raise FormatError(path, f"negative travel time {t}", line, TRUCK_FIELDS[2])
@@ -157,6 +161,7 @@ def read_vehicles(path: Path) -> VehicleFile:
     truck_service = None
     uavs = []
     seen: dict[int, int] = {}
+    first_uav: tuple[int, int, dict] | None = None
     for line, f in rows(path):
         if len(f) != 13:
             raise FormatError(path, f"expected 13 fields ({', '.join(VEHICLE_FIELDS)}), got {len(f)}", line)
@@ -177,14 +182,34 @@ def read_vehicles(path: Path) -> VehicleFile:
             values[name] = parse_number(path, line, name, f[k])
             if values[name] < 0 or (name in ("takeoffSpeed", "cruiseSpeed", "landingSpeed", "yawRateDeg") and values[name] == 0):
                 raise FormatError(path, f"{name} must be positive, got {values[name]}", line, name)
+        values["range"] = f[12].lower()
+        if first_uav is None:
+            first_uav = line, vid, values
+        else:
+            _same_as_first_uav(path, line, vid, values, first_uav)
         uavs.append(UavRow(vid, values["takeoffSpeed"], values["cruiseSpeed"], values["landingSpeed"],
                            values["yawRateDeg"], values["cruiseAlt"], values["capacity"], values["launchTime"],
-                           values["recoveryTime"], values["serviceTime"], values["batteryPower"], f[12].lower()))
+                           values["recoveryTime"], values["serviceTime"], values["batteryPower"], values["range"]))
     if truck_service is None:
         raise FormatError(path, "no truck row (vehicleType 1)")
     if not uavs:
         raise FormatError(path, "no UAV row (vehicleType 2)")
     return VehicleFile(Path(path), truck_service, tuple(uavs))
+
+
+def _same_as_first_uav(path: Path, line: int, vid: int, values: dict, first: tuple[int, int, dict]) -> None:
+    """A :class:`FormatError` at the first field where a UAV row differs from the file's first UAV row.
+
+    A problem gives every UAV of a vehicle file the first row's drone, so rows
+    that differ would be read as something they do not say.
+    """
+    first_line, first_id, first_values = first
+    for name in VEHICLE_FIELDS[2:]:
+        if values[name] != first_values[name]:
+            show = repr if name == "range" else str
+            raise FormatError(path, f"UAV {vid} has {name} {show(values[name])} but the first UAV row (line "
+                                    f"{first_line}, UAV {first_id}) has {show(first_values[name])}; every UAV "
+                                    f"row of a vehicle file must be alike", line, name)
 
 
 def uav_legs(loc: Locations, uav: UavRow) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:

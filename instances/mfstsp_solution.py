@@ -24,7 +24,7 @@ from pathlib import Path
 from truckdrone.energy.errors import InputError
 from truckdrone.instances.atomic import write_text_atomic
 from truckdrone.energy.errors import FormatError, SolutionError
-from truckdrone.instances.fields import parse_number, require_file
+from truckdrone.instances.fields import parse_number, read_text, require_file
 from truckdrone.instances.mfstsp import ETYPES, fmt_hms
 from truckdrone.routing.problem import SPEED_POLICIES, Problem
 from truckdrone.routing.solution import Evaluation, Solution, Sortie
@@ -138,10 +138,7 @@ def _header(path, numbered) -> tuple[bool, list[str], int]:
 def read_solution(path) -> MfstspSolutionFile:
     """Read a ``tbl_solutions_*.csv`` file (mFSTSP or mFSTSP-VDS header)."""
     path = require_file(Path(path), "solution file")
-    try:
-        lines = path.read_text(encoding="utf-8").splitlines()
-    except UnicodeDecodeError as exc:
-        raise FormatError(path, f"not a text file ({exc.reason})") from None
+    lines = read_text(path).splitlines()
     numbered = [(k + 1, ln.strip()) for k, ln in enumerate(lines) if ln.strip()]
     if len(numbered) < 4:
         raise FormatError(path, "too short for a solution file (header, values, objective, assignments)")

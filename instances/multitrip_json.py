@@ -34,7 +34,8 @@ from truckdrone.energy import Battery, get_model, preset
 from truckdrone.energy.errors import InputError
 from truckdrone.instances.atomic import write_text_atomic
 from truckdrone.energy.errors import FormatError
-from truckdrone.routing.legs import drone_legs
+from truckdrone.instances.jsoncheck import load_json
+from truckdrone.routing.legs import drone_legs, latlon_error
 from truckdrone.routing.multitrip.problem import DroneClass, MultiTripProblem
 
 FORMAT = "truckdrone-multitrip"
@@ -51,21 +52,21 @@ def _get(obj: dict, key: str, where: str, path, kind=None, default=...):
     return value
 
 
-def _point(value, where, path):
+def _point(value, key: str, path, metric: str) -> list[float]:
+    """An ``[x, y]`` in m, or with the haversine metric a ``[lat, lon]`` in degrees on the globe."""
     if not (isinstance(value, list) and len(value) == 2 and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value)):
-        raise FormatError(path, f"{where}: a point is [x, y] (or [lat, lon]), got {value!r}", field="point")
-    return [float(v) for v in value]
+        raise FormatError(path, f"a point is [x, y] (or [lat, lon]), got {value!r}", field=key)
+    point = [float(v) for v in value]
+    wrong = latlon_error(*point) if metric == "haversine" else None
+    if wrong:
+        raise FormatError(path, f"{wrong[1]} (a haversine point is [lat, lon] in degrees)", field=key)
+    return point
 
 
 def read_multitrip_json(path) -> MultiTripProblem:
     """Read a multi-trip problem in our JSON format; every error names the file and key."""
     path = Path(path)
-    try:
-        doc = json.loads(path.read_text())
-    except FileNotFoundError:
-        raise FormatError(path, "no such file") from None
-    except json.JSONDecodeError as exc:
-        raise FormatError(path, f"not valid JSON: {exc.msg}", exc.lineno) from None
+    doc = load_json(path)
     if not isinstance(doc, dict) or doc.get("format") != FORMAT:
         raise FormatError(path, f"'format' must be {FORMAT!r}", field="format")
     if doc.get("version", 1) != 1:
@@ -73,7 +74,7 @@ def read_multitrip_json(path) -> MultiTripProblem:
     metric = _get(doc, "metric", "top level", path, str, "euclidean")
     if metric not in ("euclidean", "haversine"):
         raise FormatError(path, f"must be 'euclidean' or 'haversine', got {metric!r}", field="metric")
-    points = [_point(_get(doc, "depot", "top level", path), "depot", path)]
+    points = [_point(_get(doc, "depot", "top level", path), "depot", path, metric)]
     customers = _get(doc, "customers", "top level", path, list)
     if not customers:
         raise FormatError(path, "no customer", field="customers")
@@ -83,7 +84,7 @@ def read_multitrip_json(path) -> MultiTripProblem:
         if not isinstance(c, dict):
             raise FormatError(path, f"{where}: expected an object", field="customers")
         ids.append(_get(c, "id", where, path, int, i + 1))
-        points.append(_point(_get(c, "point", where, path), where, path))
+        points.append(_point(_get(c, "point", where, path), f"{where}.point", path, metric))
         parcel.append(float(_get(c, "parcel_kg", where, path, (int, float))))
         service.append(float(_get(c, "service_s", where, path, (int, float), 0.0)))
         ready.append(float(_get(c, "ready_s", where, path, (int, float), 0.0)))
@@ -134,7 +135,7 @@ def read_multitrip_json(path) -> MultiTripProblem:
 def write_multitrip_json(problem_doc: dict, path) -> None:
     """Write a problem document (the dict layout above) after checking that it reads back."""
     path = Path(path)
-    write_text_atomic(path, json.dumps({"format": FORMAT, "version": 1, **problem_doc}, indent=1))
+    write_text_atomic(path, json.dumps({"format": FORMAT, "version": 1, **problem_doc}, indent=1, allow_nan=False))
     read_multitrip_json(path)
 
 

@@ -85,7 +85,7 @@ def read_matrix(path, n: int) -> np.ndarray:
             raise FormatError(path, f"more than {n} rows (one per node of nodes.csv)", line)
         values = [parse_number(path, line, f"column {j}", text) for j, text in enumerate(f)]
         for j, v in enumerate(values):
-            if not math.isfinite(v) or v < 0:
+            if v < 0:
                 raise FormatError(path, f"time from node {row} to node {j} must be finite and non-negative, got {v}",
                                   line, f"column {j}")
         out.append(values)

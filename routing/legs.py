@@ -18,6 +18,16 @@ EARTH_RADIUS_M = 6_378_100.0
 """Earth radius of the great-circle distance [m] (Murray & Raj's value)."""
 
 
+def latlon_error(lat_deg: float, lon_deg: float) -> tuple[int, str] | None:
+    """``(0, message)`` for a latitude outside [-90, 90], ``(1, message)`` for a longitude outside
+    [-180, 180] (degrees), None for a position on the globe; every reader of lat/lon checks here."""
+    if not -90.0 <= lat_deg <= 90.0:
+        return 0, f"latitude {lat_deg} is outside [-90, 90]"
+    if not -180.0 <= lon_deg <= 180.0:
+        return 1, f"longitude {lon_deg} is outside [-180, 180]"
+    return None
+
+
 def haversine_m(lat1, lon1, lat2, lon2, earth_radius_m: float = EARTH_RADIUS_M) -> np.ndarray:
     """Great-circle distance [m] between points given in degrees."""
     p1, p2 = np.radians(lat1), np.radians(lat2)

@@ -26,7 +26,7 @@ import numpy as np
 
 from truckdrone.energy import Battery, Drone, Environment, get_model, preset
 from truckdrone.energy.errors import InputError, SpecError
-from truckdrone.routing.legs import METRICS, distance_m, drone_legs, truck_times_s, with_end_depot
+from truckdrone.routing.legs import METRICS, distance_m, drone_legs, latlon_error, truck_times_s, with_end_depot
 from truckdrone.routing.problem import ENERGY_COST_PER_KWH, DroneMode, DroneType, Problem, Rules, Speeds, Uav
 from truckdrone.routing.result import Result
 from truckdrone.routing.solve import solve
@@ -92,8 +92,16 @@ class Model:
         """The depot at (x, y) [m] or (lat, lon) [deg]; returns its node, 0."""
         if self._depot is not None:
             raise InputError("add_depot: the model has a depot already")
-        self._depot = (_num("depot x", x), _num("depot y", y))
+        self._depot = self._position("depot", x, y)
         return 0
+
+    def _position(self, name: str, x, y) -> tuple[float, float]:
+        """``(x, y)`` as finite numbers; with ``"latlon"`` coordinates a latitude and longitude on the globe."""
+        point = (_num(f"{name} x", x), _num(f"{name} y", y))
+        wrong = latlon_error(*point) if self.coordinates == "latlon" else None
+        if wrong:
+            raise InputError(f"{name} {'xy'[wrong[0]]}: {wrong[1]}")
+        return point
 
     def add_customer(self, x: float, y: float, parcel_kg: float = 0.0, truck_service_s: float = 0.0,
                      drone_service_s: float | None = None, drone_eligible: bool = True,
@@ -116,7 +124,7 @@ class Model:
             Time window of the start of service by a based drone [s].
         """
         k = len(self._customers) + 1
-        self._customers.append(_Customer(_num(f"customer {k} x", x), _num(f"customer {k} y", y),
+        self._customers.append(_Customer(*self._position(f"customer {k}", x, y),
                                          _num(f"customer {k} parcel_kg", parcel_kg, low=0.0),
                                          _num(f"customer {k} truck_service_s", truck_service_s, low=0.0),
                                          None if drone_service_s is None else
