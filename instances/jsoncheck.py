@@ -42,7 +42,7 @@ def load_json(path) -> object:
         literal = overflowed[0]
         number = re.compile(rf"(?<![\w.+-]){re.escape(literal)}(?![\w.])")
         line = next((k for k, text in enumerate(text.splitlines(), 1) if number.search(text)), None)
-        raise FormatError(path, f"{literal} is too large for a number (the largest is about 1.8e308)", line,
+        raise FormatError(path, f"{literal} is too large in magnitude for a number (at most about 1.8e308)", line,
                           _infinite_key(doc))
     return doc
 
@@ -142,7 +142,7 @@ class Checker:
         try:
             value = float(value)
         except OverflowError:
-            self.fail(key, "the integer is too large for a number (the largest is about 1.8e308)")
+            self.fail(key, "the integer is too large in magnitude for a number (at most about 1.8e308)")
         if not (math.isfinite(value) or (null_is_inf and value == math.inf)):
             self.fail(key, f"must be a finite number, got {value}")
         if minimum is not None and value < minimum:

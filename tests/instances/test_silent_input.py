@@ -118,7 +118,12 @@ def test_agatz_maxfly_infinity_still_means_unlimited(tmp_path):
     (read_multitrip_json, MT / "problem_overflow.json", 5, "customers[1].due_s"),
 ])
 def test_json_overflow_is_refused_with_its_key(reader, name, line, field):
-    _raises(reader, name, line, field, r"1e400 is too large for a number")
+    _raises(reader, name, line, field, r"1e400 is too large in magnitude for a number")
+
+
+def test_json_integer_beyond_a_double_is_refused_with_its_key(tmp_path):
+    path = _edited(tmp_path, JS / "problem_valid.json", '"parcel_kg": 0.5', '"parcel_kg": 1' + "0" * 400)
+    _raises(instances.read_problem, path, None, "nodes[2].parcel_kg", r"integer is too large in magnitude")
 
 
 def test_json_document_in_memory_with_infinity_is_refused():
