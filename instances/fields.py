@@ -22,14 +22,18 @@ def read_text(path) -> str:
     """The text of ``path`` decoded as UTF-8, a leading byte-order mark dropped.
 
     The one place every text reader decodes its file, so that all of them
-    accept the same bytes.  A missing file or a byte that is not UTF-8 raises
-    :class:`FormatError` (the latter naming its line); other operating-system
-    errors (permission, a folder) propagate as :class:`OSError` with the file name.
+    accept the same bytes.  A file that is missing, a folder or unreadable,
+    and a byte that is not UTF-8 (naming its line) raise :class:`FormatError`.
     """
     path = Path(path)
-    if not path.exists():
-        raise FormatError(path, "no such file")
-    data = path.read_bytes()
+    try:
+        data = path.read_bytes()
+    except FileNotFoundError:
+        raise FormatError(path, "no such file") from None
+    except IsADirectoryError:
+        raise FormatError(path, "is a folder, not a file") from None
+    except OSError as exc:
+        raise FormatError(path, f"cannot be read ({exc.strerror or exc})") from None
     try:
         return data.decode("utf-8-sig")
     except UnicodeDecodeError as exc:

@@ -231,6 +231,16 @@ def test_undecodable_byte_names_the_line(tmp_path):
     _raises(cheng.read_cheng, path, 3, None, r"not UTF-8 text")
 
 
+@pytest.mark.parametrize("reader", [cheng.read_cheng, agatz.read_instance, read_multitrip_json])
+def test_a_folder_or_missing_file_is_a_format_error(tmp_path, reader):
+    folder = tmp_path / "plan.json"
+    folder.mkdir()
+    with pytest.raises(FormatError, match=r"plan\.json: is a folder, not a file"):
+        reader(folder)
+    with pytest.raises(FormatError, match=r"absent\.json: no such file"):
+        reader(tmp_path / "absent.json")
+
+
 # --- 7. a multi-trip plan that leaves customers unserved ----------------------------------------------
 
 def test_cli_evaluate_multitrip_plan_missing_customers_is_infeasible(tmp_path, capsys):
