@@ -30,6 +30,7 @@ from truckdrone.routing.multitrip import solve as solve_trips
 from truckdrone.routing.problem import Problem
 from truckdrone.routing.result import Result
 from truckdrone.routing.solution import Solution
+from truckdrone.routing.sortie_table import sortie_table
 from truckdrone.routing.stop import MaxRuntime, Phase, StoppingCriterion
 from truckdrone.routing.views import based_part, lift_trips
 
@@ -100,30 +101,40 @@ def _dispatch(problem, stop, method, seed, initial, progress, clock) -> Result:
 CHOSEN = ("variable", "endurance")
 """Speed policies under which the planner chooses the speeds."""
 
-SPEED_STARTS = (("maximum-range", 0.25), ("maximum", 0.25))
-"""Fixed speed policies searched first under a chosen one, with their shares of the run."""
+SPEED_STARTS = ("maximum-range", "maximum")
+"""Fixed speed policies searched first under a chosen one."""
+
+START_SHARE = 0.25
+"""Share of the run each fixed-speed start gets."""
 
 
 def _chosen_speeds(problem: Problem, stop: StoppingCriterion, seed: int, initial: Solution | None,
                    progress) -> Result:
     """The truck heuristic when the speeds are chosen: fixed-speed starts, then the chosen-speed search.
 
-    The search first plans at the maximum-range and at the maximum speeds (a
-    quarter of the run each; Raj & Murray's two initial speed sets play the
-    same part), keeps the better of the two plans under the chosen policy and
-    searches on from it for the rest of the run.  A plan at fixed speeds is a
-    plan at chosen ones, so the result is never worse than its starts.
+    The search first plans at the maximum-range speeds and, where flying at
+    the maximum speed keeps at least half of the sorties the chosen speeds
+    allow, at the maximum speeds (a quarter of the run each; Raj & Murray's two
+    initial speed sets play the same part).  It keeps the better of these
+    plans under the chosen policy and searches on from it for the rest of the
+    run.  A plan at fixed speeds is a plan at chosen ones, so the result is
+    never worse than its starts.
     """
     started = time.perf_counter()
     stop.start()
     best, best_span, runs = initial, math.inf, []
     if initial is not None:
         best_span = evaluate(problem, initial).makespan_s
+    chosen = sum(int(sortie_table(problem, t).candidate.sum()) for t in _carried_types(problem))
     begin = 0.0
-    for policy, share in SPEED_STARTS:
-        phase = Phase(stop, begin, begin + share)
-        begin += share
-        res = solve_truck(problem.with_speed_policy(policy), stop=phase, seed=seed, initial=initial)
+    for policy in SPEED_STARTS:
+        fixed = problem.with_speed_policy(policy)
+        kept = sum(int(sortie_table(fixed, t).candidate.sum()) for t in _carried_types(fixed))
+        if policy == "maximum" and kept < 0.5 * chosen:
+            continue
+        phase = Phase(stop, begin, begin + START_SHARE)
+        begin += START_SHARE
+        res = solve_truck(fixed, stop=phase, seed=seed, initial=initial)
         runs.append(res)
         if res.solution is None:
             continue
@@ -135,6 +146,14 @@ def _chosen_speeds(problem: Problem, stop: StoppingCriterion, seed: int, initial
     iterations = sum(r.statistics.iterations for r in runs) + final.statistics.iterations
     return replace(final, runtime_s=time.perf_counter() - started,
                    statistics=replace(final.statistics, iterations=iterations))
+
+
+def _carried_types(problem: Problem) -> list:
+    """The distinct carried drone types, in fleet order."""
+    out: dict[int, object] = {}
+    for u in problem.carried:
+        out.setdefault(id(u.type), u.type)
+    return list(out.values())
 
 
 def _name_speeds(problem: Problem, result: Result) -> Result:
