@@ -61,6 +61,9 @@ def _lower_hull(x: np.ndarray, y: np.ndarray) -> np.ndarray:
 class SpeedCurve:
     """Energy per metre against pace for one payload, on the lower convex hull of a speed grid.
 
+    The grid holds the bounds and the maximum-range speed, so that the speeds
+    of the fixed policies are among its points.
+
     Speeds at which the model draws no finite power (a rotor speed limit)
     are left out; a payload the drone cannot fly at any speed gets one vertex
     of infinite energy per metre.
@@ -98,6 +101,9 @@ class SpeedCurve:
                                                f"({min_speed_m_s!r}, {max_speed_m_s!r})")
         n = max(int(np.ceil((max_speed_m_s - min_speed_m_s) / step_m_s)), 1) + 1
         v = np.linspace(max_speed_m_s, min_speed_m_s, n)
+        best = float(max_range_speed_m_s(model, payload_kg, min_speed_m_s, max_speed_m_s))
+        if np.isfinite(best):   # the least energy per metre is a vertex: no fixed speed beats the curve
+            v = np.unique(np.append(v, best))[::-1]
         epm = cruise_power_w(model, payload_kg, v) / v
         flyable = np.isfinite(epm)
         if not flyable.any():   # e.g. a rotor speed limit below what this payload needs

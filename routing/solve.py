@@ -139,9 +139,9 @@ def _chosen_speeds(problem: Problem, stop: StoppingCriterion, seed: int, initial
         if res.solution is None:
             continue
         free = replace(res.solution, sorties=tuple(s.with_speeds(None) for s in res.solution.sorties))
-        span = evaluate(problem, free).makespan_s
-        if span < best_span - 1e-9:
-            best, best_span = free, span
+        ev = evaluate(problem, free)
+        if ev.feasible and ev.makespan_s < best_span - 1e-9:
+            best, best_span = free, ev.makespan_s
     final = solve_truck(problem, stop=Phase(stop, begin, 1.0), seed=seed, initial=best, progress=progress)
     iterations = sum(r.statistics.iterations for r in runs) + final.statistics.iterations
     return replace(final, runtime_s=time.perf_counter() - started,
