@@ -122,9 +122,9 @@ def _chosen_speeds(problem: Problem, stop: StoppingCriterion, seed: int, initial
     """
     started = time.perf_counter()
     stop.start()
-    best, best_span, runs = initial, math.inf, []
+    starts, runs = [], []      # (makespan under the chosen policy, plan)
     if initial is not None:
-        best_span = evaluate(problem, initial).makespan_s
+        starts.append((evaluate(problem, initial).makespan_s, initial))
     chosen = sum(int(sortie_table(problem, t).candidate.sum()) for t in _carried_types(problem))
     begin = 0.0
     for policy in SPEED_STARTS:
@@ -140,9 +140,17 @@ def _chosen_speeds(problem: Problem, stop: StoppingCriterion, seed: int, initial
             continue
         free = replace(res.solution, sorties=tuple(s.with_speeds(None) for s in res.solution.sorties))
         ev = evaluate(problem, free)
-        if ev.feasible and ev.makespan_s < best_span - 1e-9:
-            best, best_span = free, ev.makespan_s
-    final = solve_truck(problem, stop=Phase(stop, begin, 1.0), seed=seed, initial=best, progress=progress)
+        if ev.feasible:
+            starts.append((ev.makespan_s, free))
+    final = None
+    # the search's own timing may still fail to order a start's operations under the chosen
+    # speeds (the evaluator searches orders more widely): then the next start, or none
+    for _, plan in sorted(starts, key=lambda x: x[0]) + [(math.inf, None)]:
+        try:
+            final = solve_truck(problem, stop=Phase(stop, begin, 1.0), seed=seed, initial=plan, progress=progress)
+            break
+        except InputError:
+            continue
     iterations = sum(r.statistics.iterations for r in runs) + final.statistics.iterations
     return replace(final, runtime_s=time.perf_counter() - started,
                    statistics=replace(final.statistics, iterations=iterations))
