@@ -26,12 +26,12 @@ import os
 import statistics
 import sys
 import time
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
 from truckdrone.benchmarks.data import add_data_argument, note, require
 from truckdrone.benchmarks.index import write_index
+from truckdrone.benchmarks.jobs import map_jobs
 from truckdrone.energy.errors import InputError
 from truckdrone.instances.atomic import open_output, write_text_atomic
 
@@ -155,11 +155,7 @@ def run(sizes=(8, 10, 25, 50, 100), vehicles=(101, 102, 103, 104), uavs=(1, 2, 3
             for v in vehicles:
                 for k in uavs:
                     jobs.append((folder, size, v, k, limit, seed, archive, bound_time_limit_s))
-    if workers > 1:
-        with ProcessPoolExecutor(workers) as pool:
-            runs = list(pool.map(_solve_one, jobs))
-    else:
-        runs = [_solve_one(j) for j in jobs]
+    runs = map_jobs(_solve_one, jobs, workers)
     if out is not None:
         write(runs, Path(out))
     return runs

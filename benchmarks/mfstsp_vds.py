@@ -28,12 +28,12 @@ import os
 import statistics
 import sys
 import time
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
 from truckdrone.benchmarks.data import add_data_argument, require
 from truckdrone.benchmarks.index import write_index
+from truckdrone.benchmarks.jobs import map_jobs
 from truckdrone.benchmarks.mfstsp_archive import problems_by_size
 from truckdrone.energy.errors import InputError
 from truckdrone.instances.atomic import open_output, write_text_atomic
@@ -136,11 +136,7 @@ def run(sizes=(10, 25, 50, 100), vehicles=(101, 102, 103, 104), uavs=(1, 2, 3, 4
                 for k in uavs:
                     for policy in policies:
                         jobs.append((f, size, v, k, policy, limit, seed, archive))
-    if workers > 1:
-        with ProcessPoolExecutor(workers) as pool:
-            runs = list(pool.map(_solve_one, jobs))
-    else:
-        runs = [_solve_one(j) for j in jobs]
+    runs = map_jobs(_solve_one, jobs, workers)
     if out is not None:
         write(runs, Path(out))
     return runs
