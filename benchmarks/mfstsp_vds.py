@@ -41,7 +41,7 @@ from truckdrone.instances.atomic import open_output, write_text_atomic
 POLICIES = ("maximum", "maximum-range", "variable")
 """The archived speed policies."""
 
-DEFAULT_TIME_LIMIT_S = {10: 3.0, 25: 20.0, 50: 40.0, 100: 50.0}
+DEFAULT_TIME_LIMIT_S = {10: 3.0, 25: 20.0, 50: 40.0, 100: 45.0}
 """Search time per run by number of customers [s] (Raj & Murray's archived runs took on average 0.3, 3,
 27–44 and 370–610 s)."""
 
