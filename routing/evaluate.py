@@ -571,7 +571,7 @@ def _build_schedule(problem, solution, orders, times, end, flight, frontier):
             violations.append(f"{label}: endurance: needs {used:.3f} s but the window is {e:.3f} s "
                               f"(hover {hover:.3f} s counted)" if rules.endurance_window == "takeoff_to_touchdown"
                               else f"{label}: endurance: needs {used:.3f} s but the limit is {e:.3f} s")
-        energy = float(sortie_energy.energy_j(problem, dtype, one, hover, flown)[0])
+        energy = float(sortie_energy.profile_energy_j(dtype, profile, hover)[0])
         cruise = profile.ground_speed_m_s[0, 1::4]
         timings.append(SortieTiming(s, takeoff, touchdown, tuple(arrivals), tuple(departures), hover, e, slack, energy,
                                     tuple(float(v) for v in cruise)))

@@ -106,7 +106,11 @@ def energy_j(problem: Problem, dtype: DroneType, stops: Sequence, hover_s=0.0, s
 
     NaN for limit models, which have no power.
     """
-    profile = route_flight_profile(problem, dtype, stops, speeds)
+    return profile_energy_j(dtype, route_flight_profile(problem, dtype, stops, speeds), hover_s)
+
+
+def profile_energy_j(dtype: DroneType, profile: FlightProfile, hover_s=0.0) -> np.ndarray:
+    """Energy of each flight of ``profile`` [J] with ``hover_s`` of hovering at its final payload."""
     model = dtype.model
     hover = model.hover_power_w(profile.final_payload_kg) * np.asarray(hover_s, dtype=float)
     return model.profile_energy_j(profile) + hover
