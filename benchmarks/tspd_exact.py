@@ -13,9 +13,10 @@ al.'s dynamic programme, optimal); an instance without one has no reference.
 
 Columns of ``tspd_exact.csv``: instance, nodes, status, objective and bound
 [s], run time [s], the published optimum [s], the relative difference
-(ours − published) / published, and whether the published plan uses a
-round trip (the drone returning to the stop it left) or has the truck reach
-a node twice, plans the exact solver's sortie model does not generate.
+(ours − published) / published, whether the published plan has a round
+trip (the drone landing where it took off while the truck waits; the
+dynamic programme has them) and whether its truck reaches a node twice (a
+walk, which a truckdrone route cannot be: ``docs/rules.md`` §"The TSP with drone (Agatz et al.)").
 
 The data folder (``--data DIR`` or ``TRUCKDRONE_DATA``, :mod:`benchmarks.data`)
 holds ``agatz_tspd/``.  Writes ``tspd_exact.csv`` (resumable: instances
@@ -60,14 +61,13 @@ def cases(root: Path) -> list[Path]:
     return sorted(out, key=lambda p: (int(_NAME.match(p.stem).group("n")), p.stem))
 
 
-def reference(path: Path) -> tuple[float | None, bool]:
-    """The published optimum [s] of an instance and whether its plan has round trips or revisits."""
+def reference(path: Path) -> tuple[float | None, bool, bool]:
+    """The published optimum [s] of an instance, whether its plan has round trips, whether it revisits a node."""
     sol = path.parent / "solutions" / f"{path.stem}-DP.txt"
     if not sol.is_file():
-        return None, False
+        return None, False, False
     record = agatz.read_solution(sol, agatz.read_instance(path).n_nodes)
-    special = bool(record.revisited) or any(i == k for i, _, k in record.sorties)
-    return record.total_cost_s, special
+    return record.total_cost_s, any(i == k for i, _, k in record.sorties), bool(record.revisited)
 
 
 def run_case(path: Path, time_limit_s: float) -> dict:
@@ -75,21 +75,21 @@ def run_case(path: Path, time_limit_s: float) -> dict:
     problem = agatz.read_problem(path)
     result = solve_exact(problem, time_limit_s=time_limit_s)
     ev = evaluate(problem, result.solution) if result.solution is not None else None
-    published, special = reference(path)
+    published, round_trips, revisits = reference(path)
     objective = ev.makespan_s if ev is not None else float("inf")
     rel = (objective - published) / published if published else None
     return {"instance": path.stem, "nodes": problem.n_customers + 1, "status": result.status,
             "objective_s": objective, "bound_s": result.bound_s, "runtime_s": result.runtime_s,
             "feasible": bool(ev is not None and ev.feasible), "published_s": published, "rel_diff": rel,
-            "published_special": special}
+            "published_round_trips": round_trips, "published_revisits": revisits}
 
 
 def summary(rows: list[dict]) -> str:
     """A Markdown summary per node count: proven runs, matches of the published optimum, times.
 
-    "special": the published plan has a round trip or the truck reaches a node twice.
+    "worse, revisits": worse runs whose published plan has the truck reach a node twice.
     """
-    lines = ["| nodes | runs | proven | = published | worse | better | worse, published plan special | median s | max s |",
+    lines = ["| nodes | runs | proven | = published | worse | better | worse, published plan revisits | median s | max s |",
              "|---|---|---|---|---|---|---|---|---|"]
     for n in sorted({r["nodes"] for r in rows}):
         group = [r for r in rows if r["nodes"] == n]
@@ -99,7 +99,7 @@ def summary(rows: list[dict]) -> str:
         lines.append(f"| {n} | {len(group)} | {sum(r['status'] == 'optimal' for r in group)} | "
                      f"{sum(abs(r['rel_diff']) <= MATCH_REL for r in ref)} | {len(worse)} | "
                      f"{sum(r['rel_diff'] < -MATCH_REL for r in ref)} | "
-                     f"{sum(str(r['published_special']) == 'True' for r in worse)} | "
+                     f"{sum(str(r['published_revisits']) == 'True' for r in worse)} | "
                      f"{times[len(times) // 2]:.2f} | {times[-1]:.2f} |")
     return "\n".join(lines) + "\n"
 

@@ -29,7 +29,11 @@ class SortieTable:
     window the battery allows at any speeds (:class:`routing.speeds.SortieSpeeds`; with ``relaxed``, its
     bounds over continuous speeds).  ``candidate[i, j, k]`` applies the structural rules of
     ``docs/rules.md`` §"Sorties", capacity, eligibility and energy (End ≥ flight,
-    or the rule's own endurance test).
+    or the rule's own endurance test).  Under rules that allow round trips
+    (:attr:`routing.problem.Rules.allow_return_to_launch`), ``loop_end[i, j]``,
+    ``loop_flight[i, j]`` and ``loop_candidate[i, j]`` hold the same for the
+    round trip i → j → i (launch node i = 0..c, the start depot included);
+    otherwise ``loop_candidate`` is all False.
     """
 
     def __init__(self, problem: Problem, dtype: DroneType, relaxed: bool = False):
@@ -51,32 +55,48 @@ class SortieTable:
         structural[:, 0, :] = False
         structural[:, c1, :] = False
         end = np.full((n, n, n), -np.inf)
+        flight = np.full((n, n, n), np.inf)
         jj, kk = np.meshgrid(np.arange(n), np.arange(n), indexing="ij")
-        policy = dtype.speeds.policy if dtype.speeds is not None else None
-        if policy in ("variable", "endurance"):
-            flight = np.full((n, n, n), np.inf)
+        if self._chosen:
             i, j, k = np.nonzero(structural)
             for a in range(0, i.size, _CHUNK):
                 part = slice(a, a + _CHUNK)
-                frontier = SortieSpeeds(problem, dtype, [i[part], j[part], k[part]], relaxed)
-                flight[i[part], j[part], k[part]] = frontier.flight_s
-                end[i[part], j[part], k[part]] = frontier.window_s
-        elif policy is not None:
-            flight = np.full((n, n, n), np.inf)
-            for i in range(n - 1):
-                stops = [np.full(jj.size, i), jj.ravel(), kk.ravel()]
-                speeds = policy_speeds(problem, dtype, stops)
-                end[i] = endurance_s(problem, dtype, stops, speeds).reshape(n, n)
-                flight[i] = flight_time_s(problem, dtype, stops, speeds).reshape(n, n)
+                end[i[part], j[part], k[part]], flight[i[part], j[part], k[part]] = self._windows(
+                    [i[part], j[part], k[part]])
         else:
             for i in range(n - 1):
-                ii = np.full(jj.size, i)
-                end[i] = endurance_s(problem, dtype, [ii, jj.ravel(), kk.ravel()]).reshape(n, n)
-            t = dtype.time_s
-            flight = t[:, :, None] + dtype.service_time_s + t[None, :, :]
+                end[i], flight[i] = (x.reshape(n, n) for x in self._windows(
+                    [np.full(jj.size, i), jj.ravel(), kk.ravel()]))
         self.end = end
         self.flight = flight
         self.candidate = structural & self.energy_ok(self.end, self.flight, problem.rules.endurance_window)
+        self.loop_end = np.full((n, n), -np.inf)
+        self.loop_flight = np.full((n, n), np.inf)
+        self.loop_candidate = np.zeros((n, n), dtype=bool)
+        if problem.rules.allow_return_to_launch:
+            loops = np.zeros((n, n), dtype=bool)
+            loops[: n - 1, 1:c1] = servable[None, 1:c1]
+            loops[idx, idx] = False
+            i, j = np.nonzero(loops)
+            if i.size:
+                self.loop_end[i, j], self.loop_flight[i, j] = self._windows([i, j, i])
+            self.loop_candidate = loops & self.energy_ok(self.loop_end[:, :, None], self.loop_flight[:, :, None],
+                                                         problem.rules.endurance_window)[:, :, 0]
+
+    @property
+    def _chosen(self) -> bool:
+        return self.dtype.speeds is not None and self.dtype.speeds.policy in ("variable", "endurance")
+
+    def _windows(self, stops) -> tuple[np.ndarray, np.ndarray]:
+        """End [s] and flight time [s] of the sorties ``stops`` = (i, j, k) under the type's speed policy."""
+        problem, dtype = self.problem, self.dtype
+        if self._chosen:
+            frontier = SortieSpeeds(problem, dtype, stops, self.relaxed)
+            return frontier.window_s, frontier.flight_s
+        if dtype.speeds is not None:
+            speeds = policy_speeds(problem, dtype, stops)
+            return (endurance_s(problem, dtype, stops, speeds), flight_time_s(problem, dtype, stops, speeds))
+        return endurance_s(problem, dtype, stops), flight_time_s(problem, dtype, stops)
 
     def energy_ok(self, end, flight, window) -> np.ndarray:
         """Whether the endurance window admits the flight under the rules' endurance test."""

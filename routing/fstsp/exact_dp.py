@@ -20,7 +20,14 @@ with the path through W the shortest Hamiltonian path (Held–Karp from every
 start; a shorter path never hurts: it advances the recovery and shortens
 any hover), ending at k either with the delivery before the recovery (→ D)
 or the recovery first (→ P, the delivery or a relaunch comes next) — the
-three orders of R, S and L a relaunch stop can have.  The endurance test
+three orders of R, S and L a relaunch stop can have.  Under rules with round
+trips (:attr:`routing.problem.Rules.allow_return_to_launch`) a *block* of
+round trips J ⊆ unserved from the truck's node takes Σ_J of their durations
+(:func:`routing.round_trips.round_trip_s`): D → D, P → P (the block, then the
+launch and the delivery) or P → D (the delivery alongside the block, which
+ends after the longer of the two) — the evaluator's block, which starts when
+the drone is on the truck there and ends before its next launch.  A block at
+the end depot is never needed: one at the start depot takes as long.  The endurance test
 of the rules is exact per transition: delaying a launch to meet it (the
 evaluator's backward edge) would delay the truck by as much, so it never
 helps.  The objective is the truck's arrival at c + 1 (after its last arc)
@@ -36,6 +43,7 @@ import time
 import numpy as np
 
 from truckdrone.routing.problem import Problem
+from truckdrone.routing.round_trips import round_trip_s
 from truckdrone.routing.solution import Solution, Sortie
 from truckdrone.routing.sortie_table import sortie_table
 
@@ -163,6 +171,8 @@ def solve_dp(problem: Problem, deadline: float) -> tuple[Solution, float] | None
         hp.append(best + served_s[:, None])
         hp_last.append(last)
     combos = _Combos(c)
+    block = _round_trip_blocks(problem, table, uav.id, bits)
+    submasks: dict[int, np.ndarray] = {}
     # states: value[phase, U, node], phase 0 = P (delivery pending), 1 = D
     value = np.full((2, full, n), np.inf)
     value[1, 0, 0] = 0.0
@@ -188,6 +198,26 @@ def solve_dp(problem: Problem, deadline: float) -> tuple[Solution, float] | None
         if live_d.size == 0 and live_p.size == 0:
             continue
         rem = (full - 1) & ~u
+        if block is not None and rem:
+            subs = submasks.get(rem)
+            if subs is None:
+                subs = submasks[rem] = _submasks(rem)
+            for ph, live in ((0, live_p), (1, live_d)):
+                for i in live:
+                    dur = block[subs, i]
+                    ok = np.isfinite(dur)
+                    if not ok.any():
+                        continue
+                    js, dur = subs[ok], dur[ok]
+                    t = value[ph, u, i]
+                    steps = ((1, t + dur),) if ph == 1 else ((0, t + dur), (1, t + np.maximum(dur, sigma[i])))
+                    for target_ph, vals in steps:
+                        old = value[target_ph, u | js, i]
+                        win = vals < old
+                        if win.any():
+                            value[target_ph, u | js[win], i] = vals[win]
+                            pred[target_ph, u | js[win], i] = np.stack(
+                                [np.full(int(win.sum()), 4), np.full(int(win.sum()), flat(ph, u, i)), js[win]], axis=1)
         # truck arcs from D
         if live_d.size:
             if rem == 0:
@@ -248,6 +278,36 @@ def solve_dp(problem: Problem, deadline: float) -> tuple[Solution, float] | None
     return _rebuild(problem, final, pred, parents, hp_last, uav.id, full, n), final[0]
 
 
+def _round_trip_blocks(problem: Problem, table, drone: int, bits: np.ndarray) -> np.ndarray | None:
+    """Duration [s] of the block of round trips J from node i, ``block[J, i]`` (``inf`` if one is not
+    allowed), or None under rules without round trips."""
+    if not problem.rules.allow_return_to_launch:
+        return None
+    c = problem.n_customers
+    window = problem.rules.endurance_window
+    rec = float(problem.uav(drone).type.recovery_time_s)
+    dur = np.full((c + 1, c), np.inf)
+    for i, j in zip(*np.nonzero(table.loop_candidate[: c + 1, 1:c + 1])):
+        s = Sortie(drone, int(i), (int(j) + 1,), int(i))
+        f = float(table.loop_flight[i, j + 1])
+        takeoff, touchdown, done = round_trip_s(problem, s, f)
+        used = {"takeoff_to_touchdown": touchdown - takeoff, "flight_plus_recovery": f + rec}.get(window, done)
+        if used <= table.loop_end[i, j + 1] + _ENDURANCE_TOL_S:
+            dur[i, j] = done
+    finite = np.isfinite(dur)
+    total = bits @ np.where(finite, dur, 0.0).T
+    return np.where(bits @ (~finite).T.astype(np.int64) > 0, np.inf, total)
+
+
+def _submasks(mask: int) -> np.ndarray:
+    """Every non-empty subset of ``mask``."""
+    out, sub = [], mask
+    while sub:
+        out.append(sub)
+        sub = (sub - 1) & mask
+    return np.array(out, dtype=np.int64)
+
+
 def _path(parents, i: int, w: int, last: int) -> list[int]:
     """Customers of W in path order from i (``last`` = customer index of the final one)."""
     out = []
@@ -282,6 +342,11 @@ def _rebuild(problem, final, pred, parents, hp_last, drone: int, full: int, n: i
         k = c1 if target[0] == "final" else target[2]
         if kind == 0:
             orders[node].append("S")
+        elif kind == 4:
+            sorties += [Sortie(drone, int(node), (jb + 1,), int(node))
+                        for jb in range(problem.n_customers) if j >> jb & 1]
+            if ph == 0 and target[0] == 1:
+                orders[node].append("S")
         elif kind == 1:
             route.append(k)
             orders.setdefault(k, [])

@@ -6,6 +6,9 @@ import pytest
 
 from tests.conftest import shared_path
 from truckdrone.benchmarks import tspd_exact
+from truckdrone.instances import agatz
+from truckdrone.routing.evaluate import evaluate
+from truckdrone.routing.fstsp.exact import solve_exact
 
 
 def test_cases_are_the_small_instances_of_every_set_and_the_uniform_ones_to_17():
@@ -23,13 +26,28 @@ def test_one_run_matches_the_published_optimum():
     assert row["status"] == "optimal" and row["feasible"]
     assert row["published_s"] == pytest.approx(158.65169431234995, rel=1e-15)
     assert abs(row["rel_diff"]) <= tspd_exact.MATCH_REL
-    assert not row["published_special"]
+    assert not row["published_round_trips"] and not row["published_revisits"]
+
+
+@pytest.mark.parametrize("family, name", [("uniform", "uniform-2-n5"), ("doublecenter", "doublecenter-15-n6"),
+                                          ("singlecenter", "singlecenter-alpha_3-19-n6")])
+def test_optima_with_round_trips_are_proven(family, name):
+    # the published plans land the drone where it took off: mid-route, from the depot, three at one stop
+    path = shared_path("data", "agatz_tspd", family, f"{name}.txt")
+    problem = agatz.read_problem(path)
+    result = solve_exact(problem, time_limit_s=30.0)
+    ev = evaluate(problem, result.solution)
+    published, round_trips, _ = tspd_exact.reference(path)
+    assert round_trips
+    assert result.status == "optimal" and ev.feasible
+    assert ev.makespan_s == pytest.approx(published, rel=tspd_exact.MATCH_REL)
+    assert any(s.launch == s.recovery for s in result.solution.sorties)
 
 
 def test_summary_counts_matches_and_misses():
-    rows = [{"nodes": 5, "status": "optimal", "runtime_s": 0.1, "rel_diff": 0.0, "published_special": False},
-            {"nodes": 5, "status": "optimal", "runtime_s": 0.3, "rel_diff": 0.02, "published_special": True},
-            {"nodes": 6, "status": "feasible", "runtime_s": 2.0, "rel_diff": None, "published_special": False}]
+    rows = [{"nodes": 5, "status": "optimal", "runtime_s": 0.1, "rel_diff": 0.0, "published_revisits": False},
+            {"nodes": 5, "status": "optimal", "runtime_s": 0.3, "rel_diff": 0.02, "published_revisits": True},
+            {"nodes": 6, "status": "feasible", "runtime_s": 2.0, "rel_diff": None, "published_revisits": False}]
     table = tspd_exact.summary(rows).splitlines()
     assert table[2] == "| 5 | 2 | 2 | 1 | 1 | 0 | 1 | 0.30 | 0.30 |"
     assert table[3] == "| 6 | 1 | 0 | 0 | 0 | 0 | 0 | 2.00 | 2.00 |"
