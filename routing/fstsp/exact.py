@@ -52,6 +52,11 @@ DEFAULT_SCALE = 1000.0
 """Time units per second of the integer model (milliseconds)."""
 
 
+DP_ALWAYS_CUSTOMERS = 12
+"""Up to this many customers ``method="auto"`` takes the dynamic programme whatever the time limit
+(it needs well under a second there); above, only when it is expected to end within half the limit."""
+
+
 def solve_exact(problem: Problem, time_limit_s: float = 60.0, warm_start=None,
                 log: Callable[[str], None] | None = None, *, scale: float = DEFAULT_SCALE,
                 method: str = "auto", workers: int | None = None, seed: int = 0,
@@ -74,7 +79,9 @@ def solve_exact(problem: Problem, time_limit_s: float = 60.0, warm_start=None,
         drone, ``require_driver`` and ``require_truck_at_depot``, at most
         :data:`~routing.fstsp.exact_dp.DP_MAX_CUSTOMERS` customers);
         ``"cp-sat"``: the CP-SAT model (any fleet and rules); ``"auto"``: the
-        programme where it applies, else CP-SAT.
+        programme where it applies (above :data:`DP_ALWAYS_CUSTOMERS` customers
+        only when :func:`~routing.fstsp.exact_dp.estimated_s` is at most half
+        of ``time_limit_s``), else CP-SAT.
     scale : float
         Time units per second of the integer model.
     workers : int, optional
@@ -136,7 +143,10 @@ def solve_exact(problem: Problem, time_limit_s: float = 60.0, warm_start=None,
     closed, branches = False, 0
     if relaxed_speeds and method == "dp":
         raise InputError("relaxed_speeds: the bound over continuous speeds needs method cp-sat")
-    use_dp = not relaxed_speeds and (method == "dp" or (method == "auto" and exact_dp.supports(problem)))
+    # auto: the programme when it is expected to finish in half the time (CP-SAT keeps the rest)
+    use_dp = not relaxed_speeds and (method == "dp" or (
+        method == "auto" and exact_dp.supports(problem)
+        and (problem.n_customers <= DP_ALWAYS_CUSTOMERS or exact_dp.estimated_s(problem) <= 0.5 * time_limit_s)))
     if use_dp and deadline > time.perf_counter():
         found = exact_dp.solve_dp(problem, deadline)
         if found is None:

@@ -33,13 +33,17 @@ evaluator's backward edge) would delay the truck by as much, so it never
 helps.  The objective is the truck's arrival at c + 1 (after its last arc)
 or the end of the last recovery there.
 
-Run time grows as 3^c · c²; :data:`DP_MAX_CUSTOMERS` bounds it.
+The transitions run in compiled loops (numba), a few hundred sets U at a
+time between checks of the deadline.  Run time grows as 3^c · c³ (about
+0.1 s at 10 customers, 20 s at 15 on one core); memory as 2^c · c², about
+0.6 GB at :data:`DP_MAX_CUSTOMERS` = 16.
 """
 
 from __future__ import annotations
 
 import time
 
+import numba
 import numpy as np
 
 from truckdrone.routing.problem import Problem
@@ -47,10 +51,22 @@ from truckdrone.routing.round_trips import round_trip_s
 from truckdrone.routing.solution import Solution, Sortie
 from truckdrone.routing.sortie_table import sortie_table
 
-DP_MAX_CUSTOMERS = 12
-"""Largest number of customers the dynamic programme takes on."""
+DP_MAX_CUSTOMERS = 16
+"""Largest number of customers the dynamic programme takes on (memory: about 0.6 GB at 16)."""
 
 _ENDURANCE_TOL_S = 1e-9
+_CHUNK = 256
+"""Sets U per compiled call between checks of the deadline."""
+
+_WINDOWS = {"takeoff_to_touchdown": 0, "flight_plus_recovery": 1, "launch_to_recovery_end": 2}
+
+
+def estimated_s(problem: Problem) -> float:
+    """Rough run time of :func:`solve_dp` on one core [s]: 1.5e-10 · 3^c · c³, four times that with
+    truck service times (about 7 s and 20 s at 15 customers)."""
+    c = problem.n_customers
+    served = bool(np.any(np.asarray(problem.truck_service_s)[1:c + 1] > 0))
+    return (6e-10 if served else 1.5e-10) * 3.0 ** c * c ** 3
 
 
 def supports(problem: Problem) -> bool:
@@ -65,220 +81,194 @@ def supports(problem: Problem) -> bool:
             and not r.relaunch_overlaps_launch and 1 <= problem.n_customers <= DP_MAX_CUSTOMERS)
 
 
-def _paths(tau: np.ndarray, c: int):
-    """Shortest Hamiltonian paths from every start 0..c through every customer subset.
+@numba.njit(cache=True)
+def _paths(tau: np.ndarray, sigma: np.ndarray, c: int):
+    """Shortest truck paths from every start i = 0..c through every customer set W to every end.
 
-    Returns ``cost[i][mask, l]`` (path from i through ``mask`` ending at customer
-    l + 1) and ``parent[i][mask, l]`` (customer index before l, -1 after i).
+    Returns ``hp[i, W, kb]`` (i → all of W → node kb + 1, kb = c the end depot
+    c + 1; services of W included), ``last[i, W, kb]`` (the customer index of
+    W's last node, -1 for W empty) and ``parent[i, W, l]`` (customer index
+    before l + 1 on the best path from i through W ending at l + 1, -1 after i).
     """
     full = 1 << c
-    inner = tau[1:c + 1, 1:c + 1]
-    costs, parents = [], []
+    cost = np.full((c + 1, full, c), np.inf)
+    parent = np.full((c + 1, full, c), -1, dtype=np.int8)
+    hp = np.full((c + 1, full, c + 1), np.inf)
+    last = np.full((c + 1, full, c + 1), -1, dtype=np.int8)
+    served = np.zeros(full)
+    for mask in range(1, full):
+        low = mask & -mask
+        b = 0
+        while (1 << b) != low:
+            b += 1
+        served[mask] = served[mask ^ low] + sigma[b + 1]
     for i in range(c + 1):
-        cost = np.full((full, c), np.inf)
-        parent = np.full((full, c), -1, dtype=np.int64)
         for b in range(c):
             if b != i - 1:
-                cost[1 << b, b] = tau[i, b + 1]
+                cost[i, 1 << b, b] = tau[i, b + 1]
         for mask in range(1, full):
-            row = cost[mask]
-            if not np.isfinite(row).any():
-                continue
-            cand = row[:, None] + inner
-            last = np.argmin(cand, axis=0)
-            best = cand[last, np.arange(c)]
-            for b in range(c):
-                if mask >> b & 1 or b == i - 1:
+            for l in range(c):
+                v = cost[i, mask, l]
+                if not (mask >> l) & 1 or v == np.inf:
                     continue
-                nxt = mask | (1 << b)
-                if best[b] < cost[nxt, b]:
-                    cost[nxt, b] = best[b]
-                    parent[nxt, b] = last[b]
-        costs.append(cost)
-        parents.append(parent)
-    return costs, parents
-
-
-class _Combos:
-    """Per set of unserved customers: every (j, k, W) of an operation, as arrays (cached)."""
-
-    def __init__(self, c: int):
-        self.c = c
-        self.cache: dict[int, tuple] = {}
-
-    def __call__(self, rem: int):
-        out = self.cache.get(rem)
-        if out is None:
-            c = self.c
-            members = [b for b in range(c) if rem >> b & 1]
-            js, ks, ws = [], [], []
-            for jb in members:
-                for kb in members + [c]:              # c stands for the end depot
-                    if kb == jb:
+                for b in range(c):
+                    if (mask >> b) & 1 or b == i - 1:
                         continue
-                    free = rem & ~(1 << jb) & ~((1 << kb) if kb < c else 0)
-                    if kb == c:
-                        subsets = [free]              # the operation ends the tour: W is all the rest
-                    else:
-                        subsets, sub = [], free
+                    w = v + tau[l + 1, b + 1]
+                    nxt = mask | (1 << b)
+                    if w < cost[i, nxt, b]:
+                        cost[i, nxt, b] = w
+                        parent[i, nxt, b] = l
+        for kb in range(c + 1):
+            k = kb + 1
+            hp[i, 0, kb] = tau[i, k]
+            for mask in range(1, full):
+                best, arg = np.inf, -1
+                for l in range(c):
+                    if (mask >> l) & 1:
+                        w = cost[i, mask, l] + tau[l + 1, k]
+                        if w < best:
+                            best, arg = w, l
+                hp[i, mask, kb] = best + served[mask]
+                last[i, mask, kb] = arg
+    return hp, last, parent
+
+
+@numba.njit(cache=True)
+def _improve(value, pred, ph, u, node, v, kind, src, j):
+    if v < value[ph, u, node]:
+        value[ph, u, node] = v
+        pred[ph, u, node, 0] = kind
+        pred[ph, u, node, 1] = src
+        pred[ph, u, node, 2] = j
+
+
+@numba.njit(cache=True)
+def _sweep(u0, u1, c, value, pred, final, tau, sigma, lag, holds, rec, window, cand, flight, end, hp,
+           block, has_block, served):
+    """The transitions out of every state with U in u0 … u1 − 1 (see the module's description).
+
+    ``final`` = [makespan, kind, source, j] of the best complete plan so far.  Without truck
+    service times (``served`` False) a state P equals its state D, so only D states launch
+    and an operation ends in D.
+    """
+    c1 = c + 1
+    n = c + 2
+    full = 1 << c
+    for u in range(u0, u1):
+        for node in range(1, c + 1):                                    # the delivery: P -> D
+            _improve(value, pred, 1, u, node, value[0, u, node] + sigma[node], 0, (0 * full + u) * n + node, -1)
+        rem = (full - 1) & ~u
+        for i in range(n):                                              # truck arcs from D
+            t = value[1, u, i]
+            if t == np.inf:
+                continue
+            src = (full + u) * n + i
+            if rem == 0:
+                arr = t + tau[i, c1]
+                if arr < final[0]:
+                    final[0], final[1], final[2], final[3] = arr, 1, src, -1
+            for mb in range(c):
+                if (rem >> mb) & 1:
+                    _improve(value, pred, 0, u | (1 << mb), mb + 1, t + tau[i, mb + 1], 1, src, -1)
+        if rem == 0:
+            continue
+        for ph in range(0 if served else 1, 2):
+            for i in range(c + 1):
+                t = value[ph, u, i]
+                if t == np.inf:
+                    continue
+                src = (ph * full + u) * n + i
+                if has_block:                                           # a block of round trips J at i
+                    sub = rem
+                    while sub:
+                        dur = block[sub, i]
+                        if dur < np.inf:
+                            if ph == 1:
+                                _improve(value, pred, 1, u | sub, i, t + dur, 4, src, sub)
+                            else:
+                                _improve(value, pred, 0, u | sub, i, t + dur, 4, src, sub)
+                                _improve(value, pred, 1, u | sub, i, t + max(dur, sigma[i]), 4, src, sub)
+                        sub = (sub - 1) & rem
+                base = t + holds[i] + (sigma[i] if ph == 0 else 0.0)
+                takeoff = t + lag[i]
+                for jb in range(c):
+                    if not (rem >> jb) & 1:
+                        continue
+                    j = jb + 1
+                    for kb in range(c + 1):
+                        if kb == jb or (kb < c and not (rem >> kb) & 1):
+                            continue
+                        k = kb + 1
+                        if not cand[i, j, k]:
+                            continue
+                        ready = takeoff + flight[i, j, k]
+                        limit = end[i, j, k]
+                        free = rem & ~(1 << jb)
+                        if kb < c:
+                            free &= ~(1 << kb)
+                        w = free
                         while True:
-                            subsets.append(sub)
-                            if sub == 0:
-                                break
-                            sub = (sub - 1) & free
-                    js += [jb] * len(subsets)
-                    ks += [kb] * len(subsets)
-                    ws += subsets
-            out = (np.array(js, dtype=np.int64), np.array(ks, dtype=np.int64), np.array(ws, dtype=np.int64))
-            self.cache[rem] = out
-        return out
+                            arrive = base + hp[i, w, kb]
+                            for serve_first in range(1, -1, -1):
+                                if serve_first == 0 and (kb == c or not served):
+                                    continue
+                                start = arrive + (sigma[k] if serve_first == 1 and kb < c else 0.0)
+                                if ready > start:
+                                    start = ready
+                                if window == 0 and start - takeoff > limit + 1e-9:
+                                    continue
+                                if window == 2 and i != 0 and start + rec - t > limit + 1e-9:
+                                    continue
+                                done = start + rec
+                                if kb == c:
+                                    if done < final[0]:
+                                        final[0], final[1], final[2], final[3] = done, 2, src, j
+                                else:
+                                    _improve(value, pred, serve_first, u | w | (1 << jb) | (1 << kb), k, done,
+                                             2 + serve_first, src, j)
+                            if kb == c or w == 0:
+                                break                                   # ending at the depot: W is all the rest
+                            w = (w - 1) & free
 
 
 def solve_dp(problem: Problem, deadline: float) -> tuple[Solution, float] | None:
     """The optimal plan and its makespan [s]; None if the deadline (``time.perf_counter()``) passes first."""
     c = problem.n_customers
-    c1 = problem.end_depot
     n = c + 2
     full = 1 << c
     uav = problem.uavs[0]
     dtype = uav.type
     table = sortie_table(problem, dtype)
     rules = problem.rules
-    tau = np.asarray(problem.truck_time_s, dtype=float)
-    sigma = np.asarray(problem.truck_service_s, dtype=float)
+    tau = np.ascontiguousarray(problem.truck_time_s, dtype=float)
+    sigma = np.ascontiguousarray(problem.truck_service_s, dtype=float)
     launch = np.array([problem.launch_time_s(dtype, node) for node in range(n)])
     lag = launch if rules.drone_departs_at == "launch_end" else np.zeros(n)
     holds = launch.copy()                                       # launch time the truck waits for
     if not rules.depot_launch_holds_truck:
         holds[0] = 0.0
-    rec = float(dtype.recovery_time_s)
-    window = rules.endurance_window
-    cand, flight, end = table.candidate, table.flight, table.end
-    costs, parents = _paths(tau, c)
-    # hp[i][W, kb]: shortest path i -> W -> k (kb = k - 1, kb = c for the end depot), services of W included
-    masks = np.arange(full)
-    bits = (masks[:, None] >> np.arange(c)[None, :]) & 1
-    served_s = bits @ sigma[1:c + 1]
-    node_of = np.r_[np.arange(1, c + 1), c1]                   # kb -> node
-    targets = tau[1:c + 1][:, node_of]                          # (l, kb): last customer l + 1 -> node of kb
-    hp, hp_last = [], []
-    for i in range(c + 1):
-        via = costs[i][:, :, None] + targets[None, :, :]          # (W, l, kb)
-        last = np.argmin(via, axis=1)
-        best = np.take_along_axis(via, last[:, None, :], axis=1)[:, 0, :]
-        best[0] = tau[i, node_of]
-        last[0] = -1
-        hp.append(best + served_s[:, None])
-        hp_last.append(last)
-    combos = _Combos(c)
-    block = _round_trip_blocks(problem, table, uav.id, bits)
-    submasks: dict[int, np.ndarray] = {}
+    hp, hp_last, parents = _paths(tau, sigma, c)
+    block = _round_trip_blocks(problem, table, uav.id)
     # states: value[phase, U, node], phase 0 = P (delivery pending), 1 = D
     value = np.full((2, full, n), np.inf)
     value[1, 0, 0] = 0.0
     pred = np.full((2, full, n, 3), -1, dtype=np.int64)        # (kind, flat source, j)
-    final = [np.inf, None]
-    flat = lambda ph, u, node: (ph * full + u) * n + node  # noqa: E731
-
-    def improve(ph, u, node, v, src, kind, j):
-        if v < value[ph, u, node]:
-            value[ph, u, node] = v
-            pred[ph, u, node] = (kind, src, j)
-
-    for u in range(full):
+    final = np.array([np.inf, -1.0, -1.0, -1.0])
+    for u0 in range(0, full, _CHUNK):
         if time.perf_counter() > deadline:
             return None
-        row_p, row_d = value[0, u], value[1, u]
-        # the delivery at the current node: P -> D
-        for node in range(1, c + 1):
-            if row_p[node] + sigma[node] < row_d[node]:
-                improve(1, u, node, row_p[node] + sigma[node], flat(0, u, node), 0, -1)
-        live_d = np.flatnonzero(np.isfinite(row_d))
-        live_p = np.flatnonzero(np.isfinite(row_p))
-        if live_d.size == 0 and live_p.size == 0:
-            continue
-        rem = (full - 1) & ~u
-        if block is not None and rem:
-            subs = submasks.get(rem)
-            if subs is None:
-                subs = submasks[rem] = _submasks(rem)
-            for ph, live in ((0, live_p), (1, live_d)):
-                for i in live:
-                    dur = block[subs, i]
-                    ok = np.isfinite(dur)
-                    if not ok.any():
-                        continue
-                    js, dur = subs[ok], dur[ok]
-                    t = value[ph, u, i]
-                    steps = ((1, t + dur),) if ph == 1 else ((0, t + dur), (1, t + np.maximum(dur, sigma[i])))
-                    for target_ph, vals in steps:
-                        old = value[target_ph, u | js, i]
-                        win = vals < old
-                        if win.any():
-                            value[target_ph, u | js[win], i] = vals[win]
-                            pred[target_ph, u | js[win], i] = np.stack(
-                                [np.full(int(win.sum()), 4), np.full(int(win.sum()), flat(ph, u, i)), js[win]], axis=1)
-        # truck arcs from D
-        if live_d.size:
-            if rem == 0:
-                arrive = row_d[live_d] + tau[live_d, c1]
-                b = int(np.argmin(arrive))
-                if arrive[b] < final[0]:
-                    final[:] = [float(arrive[b]), (1, flat(1, u, int(live_d[b])), -1)]
-            for mb in range(c):
-                if rem >> mb & 1:
-                    arrive = row_d[live_d] + tau[live_d, mb + 1]
-                    b = int(np.argmin(arrive))
-                    improve(0, u | (1 << mb), mb + 1, float(arrive[b]), flat(1, u, int(live_d[b])), 1, -1)
-        if rem == 0:
-            continue
-        js, ks, ws = combos(rem)
-        for ph, live in ((0, live_p), (1, live_d)):
-            for i in live:
-                t = value[ph, u, i]
-                kn = node_of[ks]
-                ok = cand[i, js + 1, kn]
-                if not ok.any():
-                    continue
-                j, kb, w, k = js[ok] + 1, ks[ok], ws[ok], kn[ok]
-                takeoff = t + lag[i]
-                arrive = t + holds[i] + (sigma[i] if ph == 0 else 0.0) + hp[i][w, kb]
-                ready = takeoff + flight[i, j, k]
-                limit = end[i, j, k]
-                depot = kb == c
-                new_u = u | w | (1 << (j - 1)) | np.where(depot, 0, 1 << np.minimum(kb, c - 1))
-                src = flat(ph, u, i)
-                for target_ph, serve_first in ((1, True), (0, False)):
-                    start = np.maximum(arrive + np.where(serve_first & ~depot, sigma[k], 0.0), ready)
-                    if window == "takeoff_to_touchdown":
-                        feasible = start - takeoff <= limit + _ENDURANCE_TOL_S
-                    elif window == "launch_to_recovery_end" and i != 0:
-                        feasible = start + rec - t <= limit + _ENDURANCE_TOL_S
-                    else:
-                        feasible = np.ones(start.shape, dtype=bool)
-                    done = start + rec
-                    at_end = feasible & depot
-                    if serve_first and at_end.any():
-                        b = int(np.argmin(np.where(at_end, done, np.inf)))
-                        if done[b] < final[0]:
-                            final[:] = [float(done[b]), (2, src, int(j[b]))]
-                    go = feasible & ~depot
-                    if not go.any():
-                        continue
-                    vals, us, kk, jj = done[go], new_u[go], k[go], j[go]
-                    old = value[target_ph, us, kk]
-                    if not (vals < old).any():
-                        continue
-                    np.minimum.at(value[target_ph], (us, kk), vals)
-                    win = (vals < old) & (vals == value[target_ph, us, kk])
-                    pred[target_ph, us[win], kk[win]] = np.stack(
-                        [np.full(int(win.sum()), 2 + target_ph), np.full(int(win.sum()), src), jj[win]], axis=1)
-    if final[1] is None:
+        _sweep(u0, min(u0 + _CHUNK, full), c, value, pred, final, tau, sigma, lag, holds,
+               float(dtype.recovery_time_s), _WINDOWS[rules.endurance_window], table.candidate,
+               np.ascontiguousarray(table.flight), np.ascontiguousarray(table.end), hp,
+               np.zeros((1, 1)) if block is None else block, block is not None, bool(np.any(sigma[1:c + 1] > 0)))
+    if final[1] < 0:
         return None
-    return _rebuild(problem, final, pred, parents, hp_last, uav.id, full, n), final[0]
+    chain = (int(final[1]), int(final[2]), int(final[3]))
+    return _rebuild(problem, chain, pred, parents, hp_last, uav.id, full, n), float(final[0])
 
 
-def _round_trip_blocks(problem: Problem, table, drone: int, bits: np.ndarray) -> np.ndarray | None:
+def _round_trip_blocks(problem: Problem, table, drone: int) -> np.ndarray | None:
     """Duration [s] of the block of round trips J from node i, ``block[J, i]`` (``inf`` if one is not
     allowed), or None under rules without round trips."""
     if not problem.rules.allow_return_to_launch:
@@ -294,18 +284,11 @@ def _round_trip_blocks(problem: Problem, table, drone: int, bits: np.ndarray) ->
         used = {"takeoff_to_touchdown": touchdown - takeoff, "flight_plus_recovery": f + rec}.get(window, done)
         if used <= table.loop_end[i, j + 1] + _ENDURANCE_TOL_S:
             dur[i, j] = done
-    finite = np.isfinite(dur)
-    total = bits @ np.where(finite, dur, 0.0).T
-    return np.where(bits @ (~finite).T.astype(np.int64) > 0, np.inf, total)
-
-
-def _submasks(mask: int) -> np.ndarray:
-    """Every non-empty subset of ``mask``."""
-    out, sub = [], mask
-    while sub:
-        out.append(sub)
-        sub = (sub - 1) & mask
-    return np.array(out, dtype=np.int64)
+    out = np.zeros((1 << c, c + 1))
+    for b in range(c):                       # block[J] = block[J without its lowest bit] + that round trip
+        step = 1 << b
+        out[step:2 * step] = out[:step] + dur[:, b][None, :]
+    return out
 
 
 def _path(parents, i: int, w: int, last: int) -> list[int]:
@@ -319,11 +302,11 @@ def _path(parents, i: int, w: int, last: int) -> list[int]:
     return out[::-1]
 
 
-def _rebuild(problem, final, pred, parents, hp_last, drone: int, full: int, n: int) -> Solution:
-    """Route, sortie list and operation orders of the optimal chain of transitions."""
+def _rebuild(problem, chain, pred, parents, hp_last, drone: int, full: int, n: int) -> Solution:
+    """Route, sortie list and operation orders of the optimal chain of transitions (``chain``: its last)."""
     c1 = problem.end_depot
     steps = []
-    kind, src, j = final[1]
+    kind, src, j = chain
     target = ("final", None, None)
     while True:
         steps.append((kind, src, j, target))
