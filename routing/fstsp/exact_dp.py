@@ -33,10 +33,13 @@ evaluator's backward edge) would delay the truck by as much, so it never
 helps.  The objective is the truck's arrival at c + 1 (after its last arc)
 or the end of the last recovery there.
 
-The transitions run in compiled loops (numba), a few hundred sets U at a
-time between checks of the deadline.  Run time grows as 3^c · c³ (about
-0.1 s at 10 customers, 20 s at 15 on one core); memory as 2^c · c², about
-0.6 GB at :data:`DP_MAX_CUSTOMERS` = 16.
+An operation's duration does not depend on when it starts (every rule is a
+difference of times), so the best operation of every (start i, served set
+S = W + j, end k) is tabulated once (:func:`_tables`, the least over j), and
+a state's operations are one look-up per (k, S).  The loops are compiled
+(numba) and run a few hundred sets U per call between checks of the
+deadline.  Run time grows as 3^c · c² (:func:`estimated_s`; about 10 s at 16
+customers on one core), memory as 2^c · c² (:func:`memory_bytes`).
 """
 
 from __future__ import annotations
@@ -51,8 +54,12 @@ from truckdrone.routing.round_trips import round_trip_s
 from truckdrone.routing.solution import Solution, Sortie
 from truckdrone.routing.sortie_table import sortie_table
 
-DP_MAX_CUSTOMERS = 16
-"""Largest number of customers the dynamic programme takes on (memory: about 0.6 GB at 16)."""
+DP_MAX_CUSTOMERS = 19
+"""Largest number of customers the dynamic programme takes on (see :data:`DP_MEMORY_BYTES`)."""
+
+DP_MEMORY_BYTES = 3.5 * 2 ** 30
+"""Most memory the programme's tables may take [bytes] (:func:`memory_bytes`): 19 customers without
+truck service times, 17 with them."""
 
 _ENDURANCE_TOL_S = 1e-9
 _CHUNK = 256
@@ -62,11 +69,20 @@ _WINDOWS = {"takeoff_to_touchdown": 0, "flight_plus_recovery": 1, "launch_to_rec
 
 
 def estimated_s(problem: Problem) -> float:
-    """Rough run time of :func:`solve_dp` on one core [s]: 1.5e-10 · 3^c · c³, four times that with
-    truck service times (about 7 s and 20 s at 15 customers)."""
+    """Rough run time of :func:`solve_dp` on one core [s]: 1e-9 · 3^c · c², four times that with
+    truck service times."""
     c = problem.n_customers
     served = bool(np.any(np.asarray(problem.truck_service_s)[1:c + 1] > 0))
-    return (6e-10 if served else 1.5e-10) * 3.0 ** c * c ** 3
+    return (4e-9 if served else 1e-9) * 3.0 ** c * c ** 2
+
+
+def memory_bytes(problem: Problem) -> float:
+    """Memory of the programme's tables [bytes]: states and their predecessors, the operation
+    table (four variants with truck service times), the paths."""
+    c = problem.n_customers
+    served = bool(np.any(np.asarray(problem.truck_service_s)[1:c + 1] > 0))
+    full = 2.0 ** c
+    return 2 * (c + 2) * full * 21 + (4 if served else 1) * (c + 1) ** 2 * full * 9 + (c + 1) * full * (2 * c + 1)
 
 
 def supports(problem: Problem) -> bool:
@@ -78,37 +94,48 @@ def supports(problem: Problem) -> bool:
     """
     r = problem.rules
     return (len(problem.uavs) == 1 and r.require_driver and r.require_truck_at_depot
-            and not r.relaunch_overlaps_launch and 1 <= problem.n_customers <= DP_MAX_CUSTOMERS)
+            and not r.relaunch_overlaps_launch and 1 <= problem.n_customers <= DP_MAX_CUSTOMERS
+            and memory_bytes(problem) <= DP_MEMORY_BYTES)
 
 
 @numba.njit(cache=True)
-def _paths(tau: np.ndarray, sigma: np.ndarray, c: int):
-    """Shortest truck paths from every start i = 0..c through every customer set W to every end.
+def _tables(tau, sigma, c, served, holds, lag, rec, window, cand, flight, end):
+    """Truck paths and the best operation of every (start, customer set, end), once per instance.
 
-    Returns ``hp[i, W, kb]`` (i → all of W → node kb + 1, kb = c the end depot
-    c + 1; services of W included), ``last[i, W, kb]`` (the customer index of
-    W's last node, -1 for W empty) and ``parent[i, W, l]`` (customer index
-    before l + 1 on the best path from i through W ending at l + 1, -1 after i).
+    An operation from i that serves S (the drone's customer j and the truck's
+    path W = S − j) and ends at k takes the same time whenever it starts, so
+    ``op[v, i, kb, S]`` is its least duration [s] over j (``inf`` if none is
+    feasible) and ``opj[v, i, kb, S]`` that j, for the variants v = (phase at i,
+    order at k): 0 = (D, delivery first), 1 = (D, recovery first), 2 = (P,
+    delivery first), 3 = (P, recovery first); only v = 0 without truck service
+    times (``served`` False).  kb = k − 1, kb = c for the end depot.
+    ``last[i, W, kb]`` is the customer index of the last node of the best path
+    i → W → k (-1 for W empty) and ``parent[i, W, l]`` the customer index
+    before l + 1 on the best path from i through W ending at l + 1 (-1 after i).
     """
     full = 1 << c
-    cost = np.full((c + 1, full, c), np.inf)
+    variants = 4 if served else 1
+    op = np.full((variants, c + 1, c + 1, full), np.inf)
+    opj = np.zeros((variants, c + 1, c + 1, full), dtype=np.int8)
     parent = np.full((c + 1, full, c), -1, dtype=np.int8)
-    hp = np.full((c + 1, full, c + 1), np.inf)
     last = np.full((c + 1, full, c + 1), -1, dtype=np.int8)
-    served = np.zeros(full)
+    served_s = np.zeros(full)
     for mask in range(1, full):
         low = mask & -mask
         b = 0
         while (1 << b) != low:
             b += 1
-        served[mask] = served[mask ^ low] + sigma[b + 1]
+        served_s[mask] = served_s[mask ^ low] + sigma[b + 1]
+    cost = np.empty((full, c))
+    hp = np.empty((c + 1, full))
     for i in range(c + 1):
+        cost[:] = np.inf
         for b in range(c):
             if b != i - 1:
-                cost[i, 1 << b, b] = tau[i, b + 1]
+                cost[1 << b, b] = tau[i, b + 1]
         for mask in range(1, full):
             for l in range(c):
-                v = cost[i, mask, l]
+                v = cost[mask, l]
                 if not (mask >> l) & 1 or v == np.inf:
                     continue
                 for b in range(c):
@@ -116,36 +143,64 @@ def _paths(tau: np.ndarray, sigma: np.ndarray, c: int):
                         continue
                     w = v + tau[l + 1, b + 1]
                     nxt = mask | (1 << b)
-                    if w < cost[i, nxt, b]:
-                        cost[i, nxt, b] = w
+                    if w < cost[nxt, b]:
+                        cost[nxt, b] = w
                         parent[i, nxt, b] = l
-        for kb in range(c + 1):
+        for kb in range(c + 1):                          # hp[kb, W]: i -> all of W -> k, services of W
             k = kb + 1
-            hp[i, 0, kb] = tau[i, k]
+            hp[kb, 0] = tau[i, k]
             for mask in range(1, full):
                 best, arg = np.inf, -1
                 for l in range(c):
                     if (mask >> l) & 1:
-                        w = cost[i, mask, l] + tau[l + 1, k]
+                        w = cost[mask, l] + tau[l + 1, k]
                         if w < best:
                             best, arg = w, l
-                hp[i, mask, kb] = best + served[mask]
+                hp[kb, mask] = best + served_s[mask]
                 last[i, mask, kb] = arg
-    return hp, last, parent
+        for kb in range(c + 1):
+            k = kb + 1
+            for jb in range(c):
+                j = jb + 1
+                if jb == kb or jb == i - 1 or not cand[i, j, k]:
+                    continue
+                ready = lag[i] + flight[i, j, k]
+                limit = end[i, j, k]
+                for v in range(variants):
+                    pending = v >= 2
+                    serve_first = v % 2 == 0
+                    if kb == c and not serve_first:
+                        continue
+                    base = holds[i] + (sigma[i] if pending else 0.0)
+                    add_k = sigma[k] if serve_first and kb < c else 0.0
+                    for mask in range(full):
+                        if (mask >> jb) & 1 or (kb < c and (mask >> kb) & 1) or (i > 0 and (mask >> (i - 1)) & 1):
+                            continue
+                        start = base + hp[kb, mask] + add_k
+                        if ready > start:
+                            start = ready
+                        if window == 0 and start - lag[i] > limit + 1e-9:
+                            continue
+                        if window == 2 and i != 0 and start + rec > limit + 1e-9:
+                            continue
+                        s = mask | (1 << jb)
+                        if start + rec < op[v, i, kb, s]:
+                            op[v, i, kb, s] = start + rec
+                            opj[v, i, kb, s] = j
+    return op, opj, last, parent
 
 
 @numba.njit(cache=True)
 def _improve(value, pred, ph, u, node, v, kind, src, j):
-    if v < value[ph, u, node]:
-        value[ph, u, node] = v
-        pred[ph, u, node, 0] = kind
-        pred[ph, u, node, 1] = src
-        pred[ph, u, node, 2] = j
+    if v < value[ph, node, u]:
+        value[ph, node, u] = v
+        pred[0][ph, node, u] = kind
+        pred[1][ph, node, u] = src
+        pred[2][ph, node, u] = j
 
 
 @numba.njit(cache=True)
-def _sweep(u0, u1, c, value, pred, final, tau, sigma, lag, holds, rec, window, cand, flight, end, hp,
-           block, has_block, served):
+def _sweep(u0, u1, c, value, pred, final, tau, sigma, op, opj, block, has_block, served):
     """The transitions out of every state with U in u0 … u1 − 1 (see the module's description).
 
     ``final`` = [makespan, kind, source, j] of the best complete plan so far.  Without truck
@@ -157,10 +212,10 @@ def _sweep(u0, u1, c, value, pred, final, tau, sigma, lag, holds, rec, window, c
     full = 1 << c
     for u in range(u0, u1):
         for node in range(1, c + 1):                                    # the delivery: P -> D
-            _improve(value, pred, 1, u, node, value[0, u, node] + sigma[node], 0, (0 * full + u) * n + node, -1)
+            _improve(value, pred, 1, u, node, value[0, node, u] + sigma[node], 0, u * n + node, -1)
         rem = (full - 1) & ~u
         for i in range(n):                                              # truck arcs from D
-            t = value[1, u, i]
+            t = value[1, i, u]
             if t == np.inf:
                 continue
             src = (full + u) * n + i
@@ -175,7 +230,7 @@ def _sweep(u0, u1, c, value, pred, final, tau, sigma, lag, holds, rec, window, c
             continue
         for ph in range(0 if served else 1, 2):
             for i in range(c + 1):
-                t = value[ph, u, i]
+                t = value[ph, i, u]
                 if t == np.inf:
                     continue
                 src = (ph * full + u) * n + i
@@ -190,46 +245,22 @@ def _sweep(u0, u1, c, value, pred, final, tau, sigma, lag, holds, rec, window, c
                                 _improve(value, pred, 0, u | sub, i, t + dur, 4, src, sub)
                                 _improve(value, pred, 1, u | sub, i, t + max(dur, sigma[i]), 4, src, sub)
                         sub = (sub - 1) & rem
-                base = t + holds[i] + (sigma[i] if ph == 0 else 0.0)
-                takeoff = t + lag[i]
-                for jb in range(c):
-                    if not (rem >> jb) & 1:
+                first = 0 if ph == 1 else 2                             # variants of op at this phase
+                done = t + op[first, i, c, rem]                         # ending at the depot: S is all the rest
+                if done < final[0]:
+                    final[0], final[1], final[2], final[3] = done, 2, src, opj[first, i, c, rem]
+                for kb in range(c):
+                    if not (rem >> kb) & 1:
                         continue
-                    j = jb + 1
-                    for kb in range(c + 1):
-                        if kb == jb or (kb < c and not (rem >> kb) & 1):
-                            continue
-                        k = kb + 1
-                        if not cand[i, j, k]:
-                            continue
-                        ready = takeoff + flight[i, j, k]
-                        limit = end[i, j, k]
-                        free = rem & ~(1 << jb)
-                        if kb < c:
-                            free &= ~(1 << kb)
-                        w = free
-                        while True:
-                            arrive = base + hp[i, w, kb]
-                            for serve_first in range(1, -1, -1):
-                                if serve_first == 0 and (kb == c or not served):
-                                    continue
-                                start = arrive + (sigma[k] if serve_first == 1 and kb < c else 0.0)
-                                if ready > start:
-                                    start = ready
-                                if window == 0 and start - takeoff > limit + 1e-9:
-                                    continue
-                                if window == 2 and i != 0 and start + rec - t > limit + 1e-9:
-                                    continue
-                                done = start + rec
-                                if kb == c:
-                                    if done < final[0]:
-                                        final[0], final[1], final[2], final[3] = done, 2, src, j
-                                else:
-                                    _improve(value, pred, serve_first, u | w | (1 << jb) | (1 << kb), k, done,
-                                             2 + serve_first, src, j)
-                            if kb == c or w == 0:
-                                break                                   # ending at the depot: W is all the rest
-                            w = (w - 1) & free
+                    free = rem & ~(1 << kb)
+                    sub = free
+                    while sub:
+                        for order in range(2 if served else 1):        # 0: delivery first (-> D), 1: recovery first (-> P)
+                            v = t + op[first + order, i, kb, sub]
+                            if v < value[1 - order, kb + 1, u | sub | (1 << kb)]:
+                                _improve(value, pred, 1 - order, u | sub | (1 << kb), kb + 1, v, 3 - order, src,
+                                         opj[first + order, i, kb, sub])
+                        sub = (sub - 1) & free
 
 
 def solve_dp(problem: Problem, deadline: float) -> tuple[Solution, float] | None:
@@ -248,20 +279,22 @@ def solve_dp(problem: Problem, deadline: float) -> tuple[Solution, float] | None
     holds = launch.copy()                                       # launch time the truck waits for
     if not rules.depot_launch_holds_truck:
         holds[0] = 0.0
-    hp, hp_last, parents = _paths(tau, sigma, c)
+    served = bool(np.any(sigma[1:c + 1] > 0))
+    op, opj, hp_last, parents = _tables(tau, sigma, c, served, holds, lag, float(dtype.recovery_time_s),
+                                        _WINDOWS[rules.endurance_window], table.candidate,
+                                        np.ascontiguousarray(table.flight), np.ascontiguousarray(table.end))
     block = _round_trip_blocks(problem, table, uav.id)
-    # states: value[phase, U, node], phase 0 = P (delivery pending), 1 = D
-    value = np.full((2, full, n), np.inf)
+    # states: value[phase, node, U], phase 0 = P (delivery pending), 1 = D; a source is (phase · 2^c + U) · n + node
+    value = np.full((2, n, full), np.inf)
     value[1, 0, 0] = 0.0
-    pred = np.full((2, full, n, 3), -1, dtype=np.int64)        # (kind, flat source, j)
+    pred = (np.full((2, n, full), -1, dtype=np.int8), np.full((2, n, full), -1, dtype=np.int64),
+            np.full((2, n, full), -1, dtype=np.int32))         # kind, flat source, j (a set J for a block)
     final = np.array([np.inf, -1.0, -1.0, -1.0])
     for u0 in range(0, full, _CHUNK):
         if time.perf_counter() > deadline:
             return None
-        _sweep(u0, min(u0 + _CHUNK, full), c, value, pred, final, tau, sigma, lag, holds,
-               float(dtype.recovery_time_s), _WINDOWS[rules.endurance_window], table.candidate,
-               np.ascontiguousarray(table.flight), np.ascontiguousarray(table.end), hp,
-               np.zeros((1, 1)) if block is None else block, block is not None, bool(np.any(sigma[1:c + 1] > 0)))
+        _sweep(u0, min(u0 + _CHUNK, full), c, value, pred, final, tau, sigma, op, opj,
+               np.zeros((1, 1)) if block is None else block, block is not None, served)
     if final[1] < 0:
         return None
     chain = (int(final[1]), int(final[2]), int(final[3]))
@@ -315,7 +348,7 @@ def _rebuild(problem, chain, pred, parents, hp_last, drone: int, full: int, n: i
         if u == 0 and node == 0 and ph == 1:
             break
         target = (ph, u, node)
-        kind, src, j = (int(x) for x in pred[ph, u, node])
+        kind, src, j = (int(a[ph, node, u]) for a in pred)
     steps.reverse()
     route, sorties = [0], []
     orders: dict[int, list[str]] = {0: []}

@@ -4,7 +4,7 @@ Brute force: every truck route (every subset of customers in every order),
 every assignment of the other customers to a drone and a candidate
 (launch, recovery) pair along the route, every operation order at every
 stop, each plan timed by :func:`routing.evaluate.evaluate` with the orders
-fixed.  A plan is skipped only when its truck chain alone (travel, deliveries
+fixed (under rules with round trips, every round trip from every stop too).  A plan is skipped only when its truck chain alone (travel, deliveries
 and, with the driver doing every launch and recovery, their durations) cannot
 beat the best makespan found, which never skips an optimum.
 """
@@ -32,6 +32,7 @@ RULES = {
     "mc": Rules.murray_chu("mc"),
     "fm": Rules.murray_chu("fm"),
     "po": Rules.murray_chu("po"),
+    "tspd": Rules.tspd(),
 }
 
 REL_TOL = 1e-5
@@ -55,7 +56,9 @@ def brute_force(problem: Problem) -> float:
     customers = list(problem.customers)
     rules = problem.rules
     cand = {u.id: sortie_table(problem, u.type).candidate for u in problem.uavs}
-    able = [j for j in customers if any(c[:, j, :].any() for c in cand.values())]
+    loops = {u.id: sortie_table(problem, u.type).loop_candidate for u in problem.uavs}
+    able = [j for j in customers if any(c[:, j, :].any() for c in cand.values())
+            or any(lp[:, j].any() for lp in loops.values())]
     must = [j for j in customers if j not in able]
     best = math.inf
     for r in range(len(able) + 1):
@@ -66,13 +69,17 @@ def brute_force(problem: Problem) -> float:
                 route = (0, *perm, c1)
                 pos = {n: p for p, n in enumerate(route)}
                 options = [[(u.id, i, j, k) for u in problem.uavs for i in route[:-1] for k in route[1:]
-                            if pos[i] < pos[k] and cand[u.id][i, j, k]] for j in by_drone]
+                            if pos[i] < pos[k] and cand[u.id][i, j, k]]
+                           + [(u.id, i, j, i) for u in problem.uavs for i in route[:-1] if loops[u.id][i, j]]
+                           for j in by_drone]
                 travel = sum(problem.truck_time_s[a, b] for a, b in zip(route, route[1:]))
                 travel += sum(problem.truck_service_s[n] for n in perm)
                 for combo in product(*options):
                     chain = travel
                     if rules.require_driver and rules.require_truck_at_depot:
-                        for v, i, _, _ in combo:
+                        for v, i, _, k in combo:
+                            if i == k:
+                                continue  # a round trip runs beside the delivery there
                             dtype = problem.uav(v).type
                             chain += dtype.recovery_time_s
                             if i != 0 or rules.depot_launch_holds_truck:
@@ -82,8 +89,9 @@ def brute_force(problem: Problem) -> float:
                     sorties = tuple(Sortie(v, i, (j,), k) for v, i, j, k in combo)
                     ops = {n: ["S"] if n in perm else [] for n in route}
                     for s in sorties:
-                        ops[s.launch].append(f"L{s.drone}")
-                        ops[s.recovery].append(f"R{s.drone}")
+                        if s.launch != s.recovery:
+                            ops[s.launch].append(f"L{s.drone}")
+                            ops[s.recovery].append(f"R{s.drone}")
                     per_stop = [[(n, o) for o in _orders(ops[n])] for n in route]
                     for choice in product(*per_stop):
                         ev = evaluate(problem, Solution(route, sorties, dict(choice)))
@@ -101,6 +109,8 @@ CASES = [
     ("mc", 5, 1, "fixed-time", 5),
     ("fm", 4, 1, "fixed-time", 6),
     ("po", 4, 1, "fixed-time", 7),
+    ("tspd", 4, 1, "fixed-time", 16),   # its optimum has a round trip from a customer's stop
+    ("tspd", 5, 1, "fixed-time", 12),   # two round trips from the depot
 ]
 
 
@@ -119,7 +129,7 @@ def brute_force_of(case) -> tuple[Problem, float]:
     return _BRUTE[case]
 
 
-RUNS = [(case, "cp-sat") for case in CASES] + [(case, "dp") for case in CASES
+RUNS = [(case, "cp-sat") for case in CASES if not RULES[case[0]].allow_return_to_launch] + [(case, "dp") for case in CASES
                                                if case[2] == 1 and not RULES[case[0]].relaunch_overlaps_launch]
 
 
