@@ -5,15 +5,19 @@ Cases
 Every instance of the ``agatz_tspd`` data folder (``uniform``, ``singlecenter``,
 ``doublecenter``; drone factor α = 1/2 and the ``alpha_1`` / ``alpha_3``
 variants) with n = 5..9 nodes, and the uniform α = 1/2 instances with
-n = 10..17, read by :mod:`instances.agatz` (TSP-D rules, one drone, no
+n = 10..20, read by :mod:`instances.agatz` (TSP-D rules, one drone, no
 range limit).  Each runs :func:`routing.fstsp.exact.solve_exact` once; the
 plan is re-evaluated by :func:`routing.evaluate.evaluate`.  The reference is
 the ``Total cost`` of the instance's ``solutions/*-DP.txt`` file (Bouman et
-al.'s dynamic programme, optimal); an instance without one has no reference.
+al.'s dynamic programme, optimal; kind ``DP``); for n = 18..20, which have
+none, the least of their ``*-lim_L-DP.txt`` / ``*-lim_L-ASTAR.txt`` files,
+optimal only among plans with at most L truck nodes inside an operation
+(kind ``lim_2-DP`` etc.: a plan may beat it); an instance without any has
+no reference.
 
 Columns of ``tspd_exact.csv``: instance, nodes, status, objective and bound
-[s], run time [s], the published optimum [s], the relative difference
-(ours − published) / published, whether the published plan has a round
+[s], run time [s], the published reference [s] and its kind, the relative
+difference (ours − published) / published, whether the published plan has a round
 trip (the drone landing where it took off while the truck waits; the
 dynamic programme has them) and whether its truck reaches a node twice (a
 walk, which a truckdrone route cannot be: ``docs/rules.md`` §"The TSP with drone (Agatz et al.)").
@@ -56,18 +60,24 @@ def cases(root: Path) -> list[Path]:
             if not m:
                 continue
             n, alpha = int(m.group("n")), m.group("alpha")
-            if 5 <= n <= 9 or (family == "uniform" and alpha is None and 10 <= n <= 17):
+            if 5 <= n <= 9 or (family == "uniform" and alpha is None and 10 <= n <= 20):
                 out.append(path)
     return sorted(out, key=lambda p: (int(_NAME.match(p.stem).group("n")), p.stem))
 
 
-def reference(path: Path) -> tuple[float | None, bool, bool]:
-    """The published optimum [s] of an instance, whether its plan has round trips, whether it revisits a node."""
-    sol = path.parent / "solutions" / f"{path.stem}-DP.txt"
-    if not sol.is_file():
-        return None, False, False
-    record = agatz.read_solution(sol, agatz.read_instance(path).n_nodes)
-    return record.total_cost_s, any(i == k for i, _, k in record.sorties), bool(record.revisited)
+def reference(path: Path) -> tuple[float | None, str, bool, bool]:
+    """The published reference [s] of an instance, its kind (``DP``, ``lim_2-DP`` …, empty without
+    one), whether its plan has round trips, whether it revisits a node."""
+    folder = path.parent / "solutions"
+    files = [folder / f"{path.stem}-DP.txt"]
+    if not files[0].is_file():
+        files = sorted(folder.glob(f"{path.stem}-lim_*-*.txt"))
+    records = [(agatz.read_solution(f, agatz.read_instance(path).n_nodes), f) for f in files if f.is_file()]
+    if not records:
+        return None, "", False, False
+    record, file = min(records, key=lambda r: r[0].total_cost_s)
+    kind = file.stem[len(path.stem) + 1:]
+    return record.total_cost_s, kind, any(i == k for i, _, k in record.sorties), bool(record.revisited)
 
 
 def run_case(path: Path, time_limit_s: float) -> dict:
@@ -75,19 +85,20 @@ def run_case(path: Path, time_limit_s: float) -> dict:
     problem = agatz.read_problem(path)
     result = solve_exact(problem, time_limit_s=time_limit_s)
     ev = evaluate(problem, result.solution) if result.solution is not None else None
-    published, round_trips, revisits = reference(path)
+    published, kind, round_trips, revisits = reference(path)
     objective = ev.makespan_s if ev is not None else float("inf")
     rel = (objective - published) / published if published else None
     return {"instance": path.stem, "nodes": problem.n_customers + 1, "status": result.status,
             "objective_s": objective, "bound_s": result.bound_s, "runtime_s": result.runtime_s,
-            "feasible": bool(ev is not None and ev.feasible), "published_s": published, "rel_diff": rel,
+            "feasible": bool(ev is not None and ev.feasible), "published_s": published, "published_kind": kind, "rel_diff": rel,
             "published_round_trips": round_trips, "published_revisits": revisits}
 
 
 def summary(rows: list[dict]) -> str:
     """A Markdown summary per node count: proven runs, matches of the published optimum, times.
 
-    "worse, revisits": worse runs whose published plan has the truck reach a node twice.
+    "worse, revisits": worse runs whose published plan has the truck reach a node twice; "better"
+    can only happen against a restricted reference (``lim_L``).
     """
     lines = ["| nodes | runs | proven | = published | worse | better | worse, published plan revisits | median s | max s |",
              "|---|---|---|---|---|---|---|---|---|"]

@@ -11,13 +11,24 @@ from truckdrone.routing.evaluate import evaluate
 from truckdrone.routing.fstsp.exact import solve_exact
 
 
-def test_cases_are_the_small_instances_of_every_set_and_the_uniform_ones_to_17():
+def test_cases_are_the_small_instances_of_every_set_and_the_uniform_ones_to_20():
     root = shared_path("data", "agatz_tspd")
     cases = tspd_exact.cases(root)
     names = {p.stem for p in cases}
-    assert len(cases) == 3 * 3 * 5 * 10 + 8 * 10
-    assert {"doublecenter-alpha_3-41-n9", "uniform-1-n17", "uniform-51-n10"} <= names
-    assert "uniform-alpha_1-51-n10" not in names and "uniform-61-n20" not in names
+    assert len(cases) == 3 * 3 * 5 * 10 + 11 * 10
+    assert {"doublecenter-alpha_3-41-n9", "uniform-1-n17", "uniform-51-n10", "uniform-61-n20"} <= names
+    assert "uniform-alpha_1-51-n10" not in names and "uniform-alpha_1-61-n20" not in names
+
+
+def test_instances_without_an_optimum_take_the_best_restricted_plan():
+    root = shared_path("data", "agatz_tspd", "uniform")
+    assert tspd_exact.reference(root / "uniform-1-n17.txt")[1] == "DP"
+    value, kind, _, _ = tspd_exact.reference(root / "uniform-2-n18.txt")
+    assert kind in ("lim_2-DP", "lim_4-ASTAR")
+    assert value == min(agatz.read_solution(root / "solutions" / f"uniform-2-n18-{k}.txt").total_cost_s
+                        for k in ("lim_2-DP", "lim_4-ASTAR"))
+    assert tspd_exact.reference(root / "uniform-61-n20.txt")[1] == "lim_2-ASTAR"
+    assert tspd_exact.reference(root / "uniform-51-n10.txt")[:2] == (None, "")
 
 
 def test_one_run_matches_the_published_optimum():
@@ -37,7 +48,7 @@ def test_optima_with_round_trips_are_proven(family, name):
     problem = agatz.read_problem(path)
     result = solve_exact(problem, time_limit_s=30.0)
     ev = evaluate(problem, result.solution)
-    published, round_trips, _ = tspd_exact.reference(path)
+    published, _, round_trips, _ = tspd_exact.reference(path)
     assert round_trips
     assert result.status == "optimal" and ev.feasible
     assert ev.makespan_s == pytest.approx(published, rel=tspd_exact.MATCH_REL)
