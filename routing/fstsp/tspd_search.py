@@ -31,6 +31,7 @@ import time
 import numpy as np
 
 from truckdrone.routing.evaluate import evaluate
+from truckdrone.routing.fstsp import tspd_moves
 from truckdrone.routing.fstsp.search import Progress
 from truckdrone.routing.fstsp.split import Splitter, giant_tour
 from truckdrone.routing.fstsp.tsp import truck_tour
@@ -174,7 +175,8 @@ class _Search:
             near = np.argpartition(metric + np.diag(np.full(c1 - 1, np.inf)), k - 1, axis=1)[:, :k] + 1
         else:
             near = np.zeros((1, 0), dtype=np.int64)
-        self.near = np.vstack([np.zeros((1, near.shape[1]), dtype=np.int64), near])
+        self.near = np.ascontiguousarray(np.vstack([np.zeros((1, near.shape[1]), dtype=np.int64), near]))
+        self.compiled = tspd_moves.arrays(splitter) if tspd_moves.applies(splitter) else None
         self.reset(tour, None)
 
     def reset(self, tour: np.ndarray, cost: float | None) -> None:
@@ -182,8 +184,29 @@ class _Search:
         self.tour = np.asarray(tour, dtype=np.int64).copy()
         self.pos = np.empty(len(self.tour), dtype=np.int64)
         self.pos[self.tour] = np.arange(len(self.tour))
-        self.forward, self.backward = self.sp.labels(self.tour)
+        if self.compiled is not None:
+            self.forward, self.backward, self.rows = tspd_moves.labels(self.tour, *self.compiled)
+        else:
+            self.forward, self.backward = self.sp.labels(self.tour)
         self.cost = float(self.forward[-1])
+
+    def best_move(self, u: int) -> tuple[float, np.ndarray, int, int] | None:
+        """The cheapest move of ``u`` if it improves the tour: (split cost [s], new tour, first and last
+        changed position); else None."""
+        if self.compiled is not None:
+            cost, kind, p, x, priced = tspd_moves.best_move(self.tour, self.pos, u, self.near, MAX_GAP, self.forward,
+                                                            self.backward, self.rows, *self.compiled)
+            self.priced += priced
+            if kind < 0 or not cost < self.cost - 1e-9:
+                return None
+            return (cost, *tspd_moves.apply_move(self.tour, kind, p, x))
+        moves = list(self._candidates(u))
+        self.priced += len(moves)
+        costs = self.sp.move_costs(moves, self.forward, self.backward)
+        if not costs:
+            return None
+        i = int(np.argmin(costs))
+        return (costs[i], *moves[i]) if costs[i] < self.cost - 1e-9 else None
 
     def _candidates(self, u: int):
         """(new tour, first changed position, last changed position) for the moves of node ``u``."""
@@ -219,21 +242,17 @@ class _Search:
                 return
             u = queue.pop()
             queued.discard(u)
-            moves = list(self._candidates(u))
-            self.priced += len(moves)
-            costs = self.sp.move_costs(moves, self.forward, self.backward)
-            if not costs:
+            move = self.best_move(u)
+            if move is None:
                 continue
-            i = int(np.argmin(costs))
-            if costs[i] < self.cost - 1e-9:
-                cand, a, b = moves[i]
-                changed = {int(x) for x in self.tour[max(a - 1, 1):min(b + 2, len(self.tour) - 1)]}
-                changed.add(u)
-                self.reset(cand, costs[i])
-                for x in changed:
-                    if x not in queued:
-                        queue.append(x)
-                        queued.add(x)
+            cost, cand, a, b = move
+            changed = {int(x) for x in self.tour[max(a - 1, 1):min(b + 2, len(self.tour) - 1)]}
+            changed.add(u)
+            self.reset(cand, cost)
+            for x in changed:
+                if x not in queued:
+                    queue.append(x)
+                    queued.add(x)
 
     def perturb(self) -> list[int]:
         """Change the tour near a random position; the customers to re-optimise around."""

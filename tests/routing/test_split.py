@@ -153,3 +153,34 @@ def test_search_plan_passes_the_evaluator_under_a_range_limit():
     assert not served_by_drone & {1, 5, 9}
     assert all(p.uavs[0].type.distance_m[s.launch, s.customers[0]] + p.uavs[0].type.distance_m[s.customers[0], s.recovery]
                <= 60.0 + 1e-9 for s in res.solution.sorties)
+
+
+@pytest.mark.parametrize("case", CASES)
+@pytest.mark.parametrize("max_truck_nodes", [None, 3])
+def test_compiled_moves_equal_the_batched_split_pricing(case, max_truck_nodes):
+    from truckdrone.routing.fstsp import tspd_moves
+    from truckdrone.routing.fstsp.tspd_search import _Clock, _Search
+
+    rng = np.random.default_rng(11)
+    p = _problem(rng, 24, **case)
+    sp = Splitter(p, max_truck_nodes)
+    assert tspd_moves.applies(sp)
+    compared = 0
+    for _ in range(6):
+        tour = np.concatenate([[0], rng.permutation(np.arange(1, 25)), [25]])
+        search = _Search(sp, tour, rng, _Clock(MaxRuntime(60)))
+        forward, backward = sp.labels(tour)
+        assert np.allclose(search.forward, forward, rtol=1e-12) and np.allclose(search.backward, backward, rtol=1e-12)
+        for u in range(1, 25):
+            moves = list(search._candidates(u))
+            costs = sp.move_costs(moves, forward, backward)
+            got = search.best_move(u)
+            if not costs or min(costs) >= search.cost - 1e-9:
+                assert got is None
+                continue
+            i = int(np.argmin(costs))
+            assert got[0] == pytest.approx(costs[i], rel=1e-12)
+            assert np.array_equal(got[1], moves[i][0]) and got[2:] == moves[i][1:]
+            assert sp.split(got[1]).cost_s == pytest.approx(got[0], rel=1e-12)
+            compared += 1
+    assert compared > 20

@@ -1,0 +1,245 @@
+"""Compiled split labels and best giant-tour moves for drones without an energy model.
+
+When the drone's endurance is unlimited or a flying-distance limit
+(:class:`energy.models.fixed.Unlimited`, :class:`energy.models.fixed.FixedRange`,
+as in Agatz et al.'s TSP-D), an arc of the split (:mod:`routing.fstsp.split`)
+depends on the tour's nodes and a few arrays only, so the labels of a tour
+and the best move of a node are computed in compiled loops (numba) rather
+than batched numpy (:meth:`routing.fstsp.split.Splitter.move_costs`).  The
+moves and their order are those of :class:`routing.fstsp.tspd_search._Search`:
+for each of the node's nearest neighbours within ``max_gap`` positions,
+insertion just after it, just before it, a swap with it, and the 2-opt
+reversal between them; each is priced exactly, by recomputing the split's
+arcs near the change between the old forward and backward labels, and the
+first of the cheapest is returned, which is what the batched pricing picks.
+"""
+
+from __future__ import annotations
+
+import numba
+import numpy as np
+
+from truckdrone.energy.models.fixed import FixedRange, Unlimited
+
+INSERT_AFTER, INSERT_BEFORE, SWAP, REVERSE = 0, 1, 2, 3
+"""Kinds of move returned by :func:`best_move`."""
+
+
+def applies(splitter) -> bool:
+    """Whether the compiled kernels model ``splitter``'s drone (unlimited or range-limited)."""
+    return splitter.limitless or splitter.range_m is not None
+
+
+def arrays(splitter) -> tuple:
+    """The arrays and constants the kernels read, from a :class:`routing.fstsp.split.Splitter`."""
+    model = splitter.dtype.model
+    assert isinstance(model, (Unlimited, FixedRange))
+    range_m = np.inf if splitter.range_m is None else float(splitter.range_m)
+    return (np.ascontiguousarray(splitter.tau), np.ascontiguousarray(splitter.service),
+            np.ascontiguousarray(splitter.fly), np.ascontiguousarray(splitter.dist),
+            np.ascontiguousarray(splitter.s_l), np.ascontiguousarray(splitter.lag), splitter.s_r,
+            splitter.sigma_drone, np.ascontiguousarray(splitter.servable), splitter.depot_round_trip,
+            splitter.end_depot, range_m, splitter.span)
+
+
+@numba.njit(cache=True)
+def _row(w, length, out, legs, tau, service, fly, dist, s_l, lag, s_r, sigma_d, servable, depot_rt, c1, range_m,
+         span):
+    """Arc costs ``out[d]`` (d = 1 … span) from the first of the nodes ``w`` (``length`` of them real);
+    ``legs`` is scratch space of span + 1."""
+    out[:] = np.inf
+    if length < 2:
+        return
+    ti = w[0]
+    prefix = 0.0
+    legs[0] = 0.0
+    for x in range(min(span, length - 1)):
+        prefix += tau[w[x], w[x + 1]] + service[w[x + 1]]
+        legs[x + 1] = prefix
+    out[1] = legs[1]
+    for d in range(2, min(span, length - 1) + 1):
+        tk = w[d]
+        if not depot_rt and ti == 0 and tk == c1:
+            continue
+        best = np.inf
+        for e in range(1, d):
+            tj = w[e]
+            if not servable[tj]:
+                continue
+            if range_m < np.inf and dist[ti, tj] + dist[tj, tk] > range_m * (1 + 1e-12):
+                continue
+            skip = tau[w[e - 1], w[e + 1]] - tau[w[e - 1], tj] - tau[tj, w[e + 1]] - service[tj]
+            truck = legs[d] - service[tk] + skip
+            flight = fly[ti, tj] + fly[tj, tk] + sigma_d
+            op = max(s_l[ti] + truck, lag[ti] + flight) + s_r + service[tk]
+            if op < best:
+                best = op
+        out[d] = best
+
+
+@numba.njit(cache=True)
+def labels(tour, tau, service, fly, dist, s_l, lag, s_r, sigma_d, servable, depot_rt, c1, range_m, span):
+    """Forward and backward labels of ``tour`` [s] (:meth:`routing.fstsp.split.Splitter.labels`) and its
+    arc costs ``rows[r, d]`` (position r to r + d)."""
+    last = len(tour) - 1
+    rows = np.empty((last, span + 1))
+    w = np.zeros(span + 1, dtype=np.int64)
+    legs = np.empty(span + 1)
+    for r in range(last):
+        length = min(last - r, span) + 1
+        for x in range(length):
+            w[x] = tour[r + x]
+        _row(w, length, rows[r], legs, tau, service, fly, dist, s_l, lag, s_r, sigma_d, servable, depot_rt, c1,
+             range_m, span)
+    forward = np.full(last + 1, np.inf)
+    forward[0] = 0.0
+    for k in range(1, last + 1):
+        best = np.inf
+        for i in range(max(k - span, 0), k):
+            v = forward[i] + rows[i, k - i]
+            if v < best:
+                best = v
+        forward[k] = best
+    backward = np.full(last + 1, np.inf)
+    backward[last] = 0.0
+    for p in range(last - 1, -1, -1):
+        best = np.inf
+        for d in range(1, min(span, last - p) + 1):
+            v = rows[p, d] + backward[p + d]
+            if v < best:
+                best = v
+        backward[p] = best
+    return forward, backward, rows
+
+
+@numba.njit(cache=True)
+def _price(tour, kind, p, x, a, b, forward, backward, old, buf, rows, src, f, w, legs, tau, service, fly, dist,
+           s_l, lag, s_r, sigma_d, servable, depot_rt, c1, range_m, span):
+    """Split cost of ``tour`` changed by one move on positions a … b (see :func:`best_move`).
+
+    An arc whose nodes all keep their order, shifted by s positions, costs what the arc s
+    positions away cost before (``old``, the current tour's arcs): it is read, not recomputed.
+    """
+    last = len(tour) - 1
+    r0 = max(a - span, 0)
+    k1 = min(b + span, last)
+    top = min(k1 + span, last)
+    for q in range(r0, top + 1):                     # the changed tour on r0 … top
+        at = q
+        if a <= q <= b:
+            if kind == INSERT_AFTER or kind == INSERT_BEFORE:
+                if p < x:                            # u moves right, to x: a = p, b = x
+                    at = q + 1 if q < b else p
+                else:                                # u moves left, to x: a = x, b = p
+                    at = p if q == a else q - 1
+            elif kind == SWAP:
+                at = b if q == a else (a if q == b else q)
+            else:
+                at = a + b - q
+        buf[q - r0] = tour[at]
+    for r in range(r0, k1):
+        shift = -9
+        if r > b:
+            shift = 0
+        elif kind == INSERT_AFTER or kind == INSERT_BEFORE:
+            if p < x and r >= p and r + span <= x - 1:
+                shift = 1
+            elif x < p and r >= x + 1 and r + span <= p:
+                shift = -1
+        elif kind == SWAP and r > a and r + span < b:
+            shift = 0
+        if shift != -9 and r + shift + span <= last and r + span <= last:
+            src[r - r0] = r + shift
+            continue
+        src[r - r0] = -1
+        length = min(last - r, span) + 1
+        for y in range(length):
+            w[y] = buf[r + y - r0]
+        _row(w, length, rows[r - r0], legs, tau, service, fly, dist, s_l, lag, s_r, sigma_d, servable, depot_rt,
+             c1, range_m, span)
+    for k in range(r0, a):
+        f[k - r0] = forward[k]
+    if a == 0:
+        f[0] = 0.0
+    for k in range(max(a, 1), k1 + 1):
+        best = np.inf
+        for i in range(max(k - span, r0), k):
+            s = src[i - r0]
+            v = f[i - r0] + (rows[i - r0, k - i] if s < 0 else old[s, k - i])
+            if v < best:
+                best = v
+        f[k - r0] = best
+    best = np.inf
+    for q in range(b + 1, k1 + 1):
+        v = f[q - r0] + backward[q]
+        if v < best:
+            best = v
+    return best
+
+
+@numba.njit(cache=True)
+def best_move(tour, pos, u, near, max_gap, forward, backward, old, tau, service, fly, dist, s_l, lag, s_r, sigma_d,
+              servable, depot_rt, c1, range_m, span):
+    """The cheapest move of node ``u``: (split cost [s], kind, position p of u, target, moves priced).
+
+    ``forward``, ``backward`` and ``old`` are the labels and arcs of ``tour`` (:func:`labels`).
+
+    Kinds: :data:`INSERT_AFTER` / :data:`INSERT_BEFORE` (u ends at position ``target``),
+    :data:`SWAP` (with the node at ``target``), :data:`REVERSE` (the positions p + 1 … target,
+    or target + 1 … p); :func:`apply_move` makes the tour.  Cost ``inf`` when no move applies.
+    """
+    last = len(tour) - 1
+    size = 2 * max_gap + 4 * span + 4
+    buf = np.zeros(size, dtype=np.int64)
+    rows = np.empty((size, span + 1))
+    f = np.empty(size)
+    src = np.empty(size, dtype=np.int64)
+    w = np.zeros(span + 1, dtype=np.int64)
+    legs = np.empty(span + 1)
+    p = pos[u]
+    best, best_kind, best_x = np.inf, -1, -1
+    priced = 0
+    for v in near[u]:
+        q = pos[v]
+        if abs(p - q) > max_gap:
+            continue
+        qq = q if q < p else q - 1                   # v's position once u is out
+        for kind in (INSERT_AFTER, INSERT_BEFORE):
+            at = qq + 1 if kind == INSERT_AFTER else qq
+            if at == p:
+                continue
+            lo, hi = min(p, at), max(p, at)
+            cost = _price(tour, kind, p, at, lo, hi, forward, backward, old, buf, rows, src, f, w, legs, tau, service, fly, dist,
+                          s_l, lag, s_r, sigma_d, servable, depot_rt, c1, range_m, span)
+            priced += 1
+            if cost < best:
+                best, best_kind, best_x = cost, kind, at
+        lo, hi = min(p, q), max(p, q)
+        cost = _price(tour, SWAP, p, q, lo, hi, forward, backward, old, buf, rows, src, f, w, legs, tau, service, fly, dist,
+                      s_l, lag, s_r, sigma_d, servable, depot_rt, c1, range_m, span)
+        priced += 1
+        if cost < best:
+            best, best_kind, best_x = cost, SWAP, q
+        lo, hi = (p + 1, q) if p < q else (q + 1, p)
+        if hi - lo >= 1 and hi < last:
+            cost = _price(tour, REVERSE, p, q, lo, hi, forward, backward, old, buf, rows, src, f, w, legs, tau, service, fly,
+                          dist, s_l, lag, s_r, sigma_d, servable, depot_rt, c1, range_m, span)
+            priced += 1
+            if cost < best:
+                best, best_kind, best_x = cost, REVERSE, q
+    return best, best_kind, p, best_x, priced
+
+
+def apply_move(tour: np.ndarray, kind: int, p: int, x: int) -> tuple[np.ndarray, int, int]:
+    """The tour after a move of :func:`best_move`, and the first and last positions it changed."""
+    if kind in (INSERT_AFTER, INSERT_BEFORE):
+        u = tour[p]
+        new = np.insert(np.delete(tour, p), x, u)
+        return new, min(p, x), max(p, x)
+    new = tour.copy()
+    if kind == SWAP:
+        new[p], new[x] = new[x], new[p]
+        return new, min(p, x), max(p, x)
+    lo, hi = (p + 1, x) if p < x else (x + 1, p)
+    new[lo:hi + 1] = new[lo:hi + 1][::-1]
+    return new, lo, hi
