@@ -25,9 +25,10 @@ def schedule_text(problem: Problem, evaluation: Evaluation) -> str:
     df = evaluation.to_dataframe()
     lines = [f"problem {problem.name}: makespan {evaluation.makespan_s:.3f} s "
              f"({'feasible' if evaluation.feasible else 'INFEASIBLE'})"]
+    groups = dict(tuple(df.groupby("vehicle", sort=False)))
     for vehicle in ["truck"] + [f"drone {d}" for d in problem.drone_ids]:
-        part = df[df.vehicle == vehicle]
-        if part.empty:
+        part = groups.get(vehicle)
+        if part is None:
             continue
         lines.append(f"{vehicle}:")
         for r in part.itertuples():

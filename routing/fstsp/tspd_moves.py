@@ -25,11 +25,6 @@ INSERT_AFTER, INSERT_BEFORE, SWAP, REVERSE = 0, 1, 2, 3
 """Kinds of move returned by :func:`best_move`."""
 
 
-def applies(splitter) -> bool:
-    """Whether the compiled kernels model ``splitter``'s drone (unlimited or range-limited)."""
-    return splitter.limitless or splitter.range_m is not None
-
-
 def arrays(splitter) -> tuple:
     """The arrays and constants the kernels read, from a :class:`routing.fstsp.split.Splitter`."""
     model = splitter.dtype.model

@@ -31,7 +31,6 @@ import time
 import numpy as np
 
 from truckdrone.routing.evaluate import evaluate
-from truckdrone.routing.fstsp import tspd_moves
 from truckdrone.routing.fstsp.search import Progress
 from truckdrone.routing.fstsp.split import Splitter, giant_tour
 from truckdrone.routing.fstsp.tsp import truck_tour
@@ -176,7 +175,12 @@ class _Search:
         else:
             near = np.zeros((1, 0), dtype=np.int64)
         self.near = np.ascontiguousarray(np.vstack([np.zeros((1, near.shape[1]), dtype=np.int64), near]))
-        self.compiled = tspd_moves.arrays(splitter) if tspd_moves.applies(splitter) else None
+        self.moves = None
+        self.compiled = None
+        if splitter.limitless or splitter.range_m is not None:   # compiled pricing (numba loads on first use)
+            from truckdrone.routing.fstsp import tspd_moves
+            self.moves = tspd_moves
+            self.compiled = tspd_moves.arrays(splitter)
         self.reset(tour, None)
 
     def reset(self, tour: np.ndarray, cost: float | None) -> None:
@@ -185,7 +189,7 @@ class _Search:
         self.pos = np.empty(len(self.tour), dtype=np.int64)
         self.pos[self.tour] = np.arange(len(self.tour))
         if self.compiled is not None:
-            self.forward, self.backward, self.rows = tspd_moves.labels(self.tour, *self.compiled)
+            self.forward, self.backward, self.rows = self.moves.labels(self.tour, *self.compiled)
         else:
             self.forward, self.backward = self.sp.labels(self.tour)
         self.cost = float(self.forward[-1])
@@ -194,12 +198,12 @@ class _Search:
         """The cheapest move of ``u`` if it improves the tour: (split cost [s], new tour, first and last
         changed position); else None."""
         if self.compiled is not None:
-            cost, kind, p, x, priced = tspd_moves.best_move(self.tour, self.pos, u, self.near, MAX_GAP, self.forward,
+            cost, kind, p, x, priced = self.moves.best_move(self.tour, self.pos, u, self.near, MAX_GAP, self.forward,
                                                             self.backward, self.rows, *self.compiled)
             self.priced += priced
             if kind < 0 or not cost < self.cost - 1e-9:
                 return None
-            return (cost, *tspd_moves.apply_move(self.tour, kind, p, x))
+            return (cost, *self.moves.apply_move(self.tour, kind, p, x))
         moves = list(self._candidates(u))
         self.priced += len(moves)
         costs = self.sp.move_costs(moves, self.forward, self.backward)

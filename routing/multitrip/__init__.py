@@ -17,6 +17,7 @@ bound of the first objective when it is the makespan (exact method).
 from __future__ import annotations
 
 import time
+from dataclasses import replace
 
 from truckdrone.energy.errors import InputError
 from truckdrone.routing.multitrip.evaluate import evaluate
@@ -52,6 +53,20 @@ def servable_customers(problem: MultiTripProblem) -> tuple[list[int], list[int]]
     return served, sorted(set(int(c) for c in problem.customers) - ok)
 
 
+def _without_idle_drones(problem: MultiTripProblem) -> tuple[MultiTripProblem, list[int]]:
+    """``problem`` with at most one drone per customer in each class, and each of its drones' id in ``problem``.
+
+    A plan flies at most one drone per customer and drones of a class are alike, so the
+    others would stay idle; the solvers' work and memory grow with the fleet.
+    """
+    cap = max(problem.n_customers, 1)
+    if all(cls.count <= cap for cls in problem.fleet):
+        return problem, list(range(problem.n_drones))
+    ids = [problem.drones_of(k)[i] for k, cls in enumerate(problem.fleet) for i in range(min(cls.count, cap))]
+    fleet = tuple(replace(cls, count=min(cls.count, cap)) for cls in problem.fleet)
+    return replace(problem, fleet=fleet), ids
+
+
 def solve(problem: MultiTripProblem, method: str = "heuristic", time_limit_s: float = 30.0, seed: int = 0) -> Result:
     """Plan the trips of every drone.
 
@@ -73,6 +88,7 @@ def solve(problem: MultiTripProblem, method: str = "heuristic", time_limit_s: fl
     if not (isinstance(time_limit_s, (int, float)) and time_limit_s > 0):
         raise InputError(f"time_limit_s must be positive, got {time_limit_s!r}")
     t0 = time.perf_counter()
+    original, (problem, drone_ids) = problem, _without_idle_drones(problem)
     servable, unserved = servable_customers(problem)
     bound = None
     trace: tuple = ()
@@ -105,8 +121,9 @@ def solve(problem: MultiTripProblem, method: str = "heuristic", time_limit_s: fl
     if trips is None:
         return Result(None, None, status, float("inf"), bound, runtime,
                            Statistics(iterations=iterations, evaluations=evaluations))
+    trips = [replace(t, drone=drone_ids[t.drone]) for t in trips]
     solution = MultiTripSolution(tuple(sorted(trips, key=lambda t: (t.drone, t.start_s))), tuple(unserved))
-    evaluation = evaluate(problem, solution)
+    evaluation = evaluate(original, solution)
     if not evaluation.feasible:
         status = "unknown"
     statistics = Statistics(iterations=iterations, time_to_best_s=trace[-1][0] if trace else runtime,

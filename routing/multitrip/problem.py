@@ -133,6 +133,10 @@ class DroneClass:
         return self.model
 
 
+MAX_DRONES = 10_000
+"""Most drones one class may have: a plan flies at most one per customer, so more only cost memory."""
+
+
 @dataclass(frozen=True, eq=False)
 class MultiTripProblem:
     """A depot, customers and a fleet of drones that fly several trips each.
@@ -208,6 +212,9 @@ class MultiTripProblem:
             if not isinstance(cls, DroneClass):
                 raise SpecError(f"fleet[{k}]", f"must be a DroneClass, got {type(cls).__name__}")
             cls.validate(n, f"fleet[{k}]")
+            if cls.count > MAX_DRONES:
+                raise SpecError(f"fleet[{k}].count", f"{cls.count} drones; at most {MAX_DRONES} per class (a plan "
+                                f"flies at most one drone per customer, the others stay idle)")
         object.__setattr__(self, "objective", objective_names(self.objective, SpecError))
         if self.coordinates is not None:
             coords = np.asarray(self.coordinates, dtype=float)

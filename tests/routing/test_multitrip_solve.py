@@ -170,3 +170,22 @@ def test_soc_aware_battery_is_used_for_feasibility():
     # pruning on a non-ideal battery is not proven exact: no optimality claim
     assert result.status == "feasible"
     assert np.all([t.energy_ok for t in result.evaluation.trips])
+
+
+def test_drones_beyond_one_per_customer_stay_idle_and_keep_their_ids():
+    from truckdrone.energy.errors import SpecError
+    from truckdrone.routing.multitrip.problem import MAX_DRONES
+
+    base = generate(3, 1, seed=4)
+    small = dataclasses.replace(base.fleet[0], name="small", count=2)
+    many = dataclasses.replace(base.fleet[0], name="many", count=MAX_DRONES)
+    problem = dataclasses.replace(base, fleet=(many, small))
+    result = solve(problem, method="exact", time_limit_s=10.0)
+    assert result.evaluation.feasible and result.status == "optimal"
+    # ids are those of the full fleet: class "many" is 0..9999, class "small" 10000..10001
+    assert {t.drone for t in result.solution.trips} <= set(range(MAX_DRONES + 2))
+    reference = solve(dataclasses.replace(base, fleet=(dataclasses.replace(many, count=3), small)), method="exact",
+                      time_limit_s=10.0)
+    assert result.objective_s == pytest.approx(reference.objective_s, rel=1e-9)
+    with pytest.raises(SpecError, match="at most 10000 per class"):
+        dataclasses.replace(base, fleet=(dataclasses.replace(many, count=MAX_DRONES + 1),))

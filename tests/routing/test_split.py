@@ -158,13 +158,12 @@ def test_search_plan_passes_the_evaluator_under_a_range_limit():
 @pytest.mark.parametrize("case", CASES)
 @pytest.mark.parametrize("max_truck_nodes", [None, 3])
 def test_compiled_moves_equal_the_batched_split_pricing(case, max_truck_nodes):
-    from truckdrone.routing.fstsp import tspd_moves
     from truckdrone.routing.fstsp.tspd_search import _Clock, _Search
 
     rng = np.random.default_rng(11)
     p = _problem(rng, 24, **case)
     sp = Splitter(p, max_truck_nodes)
-    assert tspd_moves.applies(sp)
+    assert sp.limitless or sp.range_m is not None   # the compiled pricing applies
     compared = 0
     for _ in range(6):
         tour = np.concatenate([[0], rng.permutation(np.arange(1, 25)), [25]])
