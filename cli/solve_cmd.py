@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import time
 
 from truckdrone.cli.loading import FORMATS, add_speeds_arg, load_problem
 from truckdrone.cli.output import add_map_tiles, add_no_clobber, check_outputs, check_png, write_figures
@@ -93,8 +94,12 @@ def _num(x):
     return None if x is None or (isinstance(x, float) and not math.isfinite(x)) else x
 
 
-def _limits(args, problem):
-    """The stopping criterion of ``--time-limit`` and ``--iterations`` (whichever comes first)."""
+def _limits(args, problem, started: float):
+    """The stopping criterion of ``--time-limit`` and ``--iterations`` (whichever comes first).
+
+    The time limit counts from ``started`` (``time.perf_counter()`` when the command began), so that
+    reading the problem is inside it.
+    """
     if args.iterations is not None:
         if args.iterations < 1:
             raise InputError(f"--iterations must be at least 1, got {args.iterations}")
@@ -102,7 +107,8 @@ def _limits(args, problem):
             raise InputError("--iterations applies to the heuristic on a truck with carried drones; "
                              f"for --method {args.method} on {problem.kind} problems give --time-limit")
     time_limit_s = _time_limit_s(args)
-    limits = [MaxRuntime(time_limit_s)] if time_limit_s is not None else []
+    spent = time.perf_counter() - started
+    limits = [MaxRuntime(max(time_limit_s - spent, 0.01))] if time_limit_s is not None else []
     if args.iterations is not None:
         limits.append(MaxIterations(args.iterations))
     return MultipleCriteria(limits)
@@ -116,6 +122,7 @@ def _time_limit_s(args) -> float | None:
 
 
 def cmd_solve(args):
+    started = time.perf_counter()
     if args.time_limit is not None and not args.time_limit > 0:
         raise InputError(f"--time-limit must be positive, got {args.time_limit}")
     if args.bound is not None and not args.bound > 0:
@@ -135,18 +142,18 @@ def cmd_solve(args):
                          f"{problem.kind} problems")
     interrupt = Interrupt()
     with catch_stop_signals(interrupt, notice=not args.quiet):
-        doc = _solve_and_write(args, problem, interrupt)
+        doc = _solve_and_write(args, problem, interrupt, started)
         if interrupt.is_set:  # SIGINT / SIGTERM: the best plan so far was reported and written
             args.exit_status = exit_status(interrupt.signal)
     return doc
 
 
-def _solve_and_write(args, problem, interrupt: Interrupt):
+def _solve_and_write(args, problem, interrupt: Interrupt, started: float):
     """Solve until the limits or ``interrupt``, write the requested files, return the report.
 
     After an interrupt the status is ``interrupted`` and no lower bound is computed.
     """
-    limits = _limits(args, problem)
+    limits = _limits(args, problem, started)
     watch = Watch()
     stop = limits | interrupt | watch
     if args.quiet:

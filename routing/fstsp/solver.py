@@ -42,7 +42,8 @@ def _from_initial(data: Data, inserter: Inserter, solution: Solution):
 def _two_starts(data: Data, inserter: Inserter, stop: StoppingCriterion, rng: random.Random,
                 params: SearchParameters, started: float, progress) -> SearchState:
     """The search from the savings construction, then (second half) from the truck-work relaxation; the best of both."""
-    plan, timing = initial_plan(data, inserter, rng)
+    first = Phase(stop, 0.0, 0.5) if params.relaxation_time_s > 0 else stop
+    plan, timing = initial_plan(data, inserter, rng, _tour_budget_s(first), out=_time_up(first))
     if params.relaxation_time_s <= 0:
         return alns(data, plan, timing, stop, rng, inserter, params, started, progress)
     best = alns(data, plan, timing, Phase(stop, 0.0, 0.5), rng, inserter, params, started, progress)
@@ -51,7 +52,8 @@ def _two_starts(data: Data, inserter: Inserter, stop: StoppingCriterion, rng: ra
     second = Phase(stop, 0.5, 1.0)
     left = second.remaining_s()
     if math.isfinite(left):
-        plan, timing = relaxed_plan(data, inserter, rng, min(params.relaxation_time_s, 0.5 * left))
+        plan, timing = relaxed_plan(data, inserter, rng, min(params.relaxation_time_s, 0.5 * left),
+                                    out=_time_up(second))
     else:
         plan, timing = relaxed_plan(data, inserter, rng, params.relaxation_time_s, deterministic=True)
     state = alns(data, plan, timing, second, rng, inserter, params, started,
@@ -61,6 +63,17 @@ def _two_starts(data: Data, inserter: Inserter, stop: StoppingCriterion, rng: ra
         best.best, best.best_timing, best.time_to_best_s = state.best, state.best_timing, state.time_to_best_s
         best.trace += [(t, v) for t, v in state.trace if v < best.trace[-1][1] - 1e-9]
     return best
+
+
+def _tour_budget_s(stop: StoppingCriterion) -> float:
+    """Safety limit of each OR-Tools tour of the construction: 5 s, at most a fifth of the time left."""
+    left = stop.remaining_s()
+    return 5.0 if not math.isfinite(left) else max(min(5.0, 0.2 * left), 0.05)
+
+
+def _time_up(stop: StoppingCriterion):
+    """``out()`` for the construction: the criterion's clock has run out (never without a clock)."""
+    return lambda: stop.remaining_s() <= 0.0
 
 
 def _better_than(progress, level: float):
@@ -110,9 +123,9 @@ def solve(problem: Problem, stop: StoppingCriterion | None = None, seed: int = 0
         raise InputError(f"stop: expected a stopping criterion such as MaxRuntime(10), got {stop!r}")
     rng = random.Random(seed)
     params = params or SearchParameters()
+    stop.start()   # the clock covers the sortie table and the construction too
     data = Data(problem)
     inserter = Inserter(data, params.n_exact, params.n_sure)
-    stop.start()
     if initial is not None:
         plan, timing = _from_initial(data, inserter, initial)
         state = alns(data, plan, timing, stop, rng, inserter, params, started, progress)
