@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import os
 import time
 
 from truckdrone.cli.loading import FORMATS, add_speeds_arg, load_problem
@@ -41,6 +42,9 @@ def add_parser(sub) -> None:
                    help="stop the heuristic after N search iterations: with --seed the plan is repeatable "
                         "(with --time-limit too, whichever comes first)")
     q.add_argument("--seed", type=int, default=0, help="seed of the search's random choices")
+    q.add_argument("--max-memory", type=float, default=None, metavar="GIB",
+                   help="memory budget of the sortie table [GiB] (default $TRUCKDRONE_MAX_MEMORY_GIB, else 8): "
+                        "a larger problem is refused before it allocates")
     q.add_argument("--objective", default=None, metavar="NAME[,NAME]",
                    help="lexicographic objective of a drone-only problem: " + ", ".join(OBJECTIVES)
                         + " (default makespan; problems with a truck: makespan only)")
@@ -123,6 +127,10 @@ def _time_limit_s(args) -> float | None:
 
 def cmd_solve(args):
     started = time.perf_counter()
+    if args.max_memory is not None:
+        if not args.max_memory > 0:
+            raise InputError(f"--max-memory must be a positive number of GiB, got {args.max_memory}")
+        os.environ["TRUCKDRONE_MAX_MEMORY_GIB"] = repr(float(args.max_memory))
     if args.time_limit is not None and not args.time_limit > 0:
         raise InputError(f"--time-limit must be positive, got {args.time_limit}")
     if args.bound is not None and not args.bound > 0:

@@ -8,14 +8,36 @@ j and k for each launch node i, with the energy functions of
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 
+from truckdrone.energy.errors import InputError
 from truckdrone.routing.problem import DroneType, Problem
 from truckdrone.routing.sorties import endurance_s, flight_time_s
 from truckdrone.routing.speeds import SortieSpeeds, policy_speeds
 
 _CHUNK = 200_000
 """Sorties per frontier computation (bounds its memory to some hundred MB)."""
+
+
+DEFAULT_MEMORY_GIB = 8.0
+"""Memory a sortie table may take unless ``TRUCKDRONE_MAX_MEMORY_GIB`` (``--max-memory``) says otherwise [GiB]."""
+
+BYTES_PER_SORTIE = 18
+"""Bytes per (i, j, k) while a table is built: ``end``, ``flight`` (8 each), masks (1 each)."""
+
+
+def memory_budget_bytes() -> float:
+    """The memory budget of one sortie table [bytes]: ``TRUCKDRONE_MAX_MEMORY_GIB`` or :data:`DEFAULT_MEMORY_GIB`."""
+    raw = os.environ.get("TRUCKDRONE_MAX_MEMORY_GIB", "")
+    try:
+        gib = float(raw) if raw else DEFAULT_MEMORY_GIB
+    except ValueError:
+        raise InputError(f"TRUCKDRONE_MAX_MEMORY_GIB: expected a number of GiB, got {raw!r}") from None
+    if not gib > 0:
+        raise InputError(f"TRUCKDRONE_MAX_MEMORY_GIB: must be positive, got {raw!r}")
+    return gib * 2 ** 30
 
 
 class SortieTable:
@@ -41,6 +63,10 @@ class SortieTable:
         self.dtype = dtype
         self.relaxed = relaxed
         n = problem.parcel_kg.shape[0]
+        need, budget = BYTES_PER_SORTIE * float(n) ** 3, memory_budget_bytes()
+        if need > budget:
+            raise InputError(f"sortie table: {n} nodes need {need / 2 ** 30:.3g} GiB ({n}³ single-customer "
+                             f"sorties), over the memory budget of {budget / 2 ** 30:.3g} GiB (--max-memory GIB)")
         c1 = problem.end_depot
         idx = np.arange(n)
         structural = np.zeros((n, n, n), dtype=bool)

@@ -91,3 +91,17 @@ def test_solve_bad_options(capsys, argv, needle):
 def test_solve_missing_file(capsys, tmp_path):
     status, _, err = run(capsys, "solve", tmp_path / "missing.json")
     assert status == 2 and "missing.json" in err
+
+
+def test_a_sortie_table_over_the_memory_budget_is_refused_before_it_is_built(capsys, monkeypatch, tmp_path):
+    monkeypatch.delenv("TRUCKDRONE_MAX_MEMORY_GIB", raising=False)
+    out = tmp_path / "plan.json"
+    code = main(["solve", str(examples_path("uniform-20.json")), "--max-memory", "1e-5", "--time-limit", "2",
+                 "--out", str(out)])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and len(err) == 1
+    assert err[0].startswith("error: sortie table: 22 nodes need") and "--max-memory" in err[0]
+    assert not out.exists()
+    monkeypatch.setenv("TRUCKDRONE_MAX_MEMORY_GIB", "lots")
+    assert main(["solve", str(examples_path("uniform-20.json")), "--time-limit", "2"]) == 2
+    assert "TRUCKDRONE_MAX_MEMORY_GIB: expected a number" in capsys.readouterr().err
