@@ -171,6 +171,8 @@ def read_vehicles(path: Path) -> VehicleFile:
         seen[vid] = line
         vtype = parse_number(path, line, "vehicleType", f[1], int)
         if vtype == 1:
+            for k, name in enumerate(VEHICLE_FIELDS[2:12], start=2):   # unused but numbers (-1: none)
+                parse_number(path, line, name, f[k])
             truck_service = parse_number(path, line, "serviceTime", f[10])
             if truck_service < 0:
                 raise FormatError(path, "negative serviceTime", line, "serviceTime")

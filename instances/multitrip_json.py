@@ -52,6 +52,20 @@ def _get(obj: dict, key: str, where: str, path, kind=None, default=...):
     return value
 
 
+TOP_KEYS = {"format", "version", "name", "metric", "depot", "customers", "fleet", "objective", "horizon_s"}
+CUSTOMER_KEYS = {"id", "point", "parcel_kg", "service_s", "ready_s", "due_s"}
+FLEET_KEYS = {"name", "count", "preset", "drone", "battery", "capacity_kg", "energy", "model_params", "max_parcels",
+              "turnaround_s", "service_mode"}
+
+
+def _known(obj: dict, allowed: set, where: str, path) -> None:
+    """A :class:`FormatError` naming the first key of ``obj`` that the format does not have."""
+    unknown = sorted(set(obj) - allowed)
+    if unknown:
+        raise FormatError(path, f"{where}: unknown key {unknown[0]!r} (allowed: {', '.join(sorted(allowed))})",
+                          field=unknown[0])
+
+
 def _point(value, key: str, path, metric: str) -> list[float]:
     """An ``[x, y]`` in m, or with the haversine metric a ``[lat, lon]`` in degrees on the globe."""
     if not (isinstance(value, list) and len(value) == 2 and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value)):
@@ -71,6 +85,7 @@ def read_multitrip_json(path) -> MultiTripProblem:
         raise FormatError(path, f"'format' must be {FORMAT!r}", field="format")
     if doc.get("version", 1) != 1:
         raise FormatError(path, f"unsupported version {doc.get('version')!r}", field="version")
+    _known(doc, TOP_KEYS, "top level", path)
     metric = _get(doc, "metric", "top level", path, str, "euclidean")
     if metric not in ("euclidean", "haversine"):
         raise FormatError(path, f"must be 'euclidean' or 'haversine', got {metric!r}", field="metric")
@@ -83,6 +98,7 @@ def read_multitrip_json(path) -> MultiTripProblem:
         where = f"customers[{i}]"
         if not isinstance(c, dict):
             raise FormatError(path, f"{where}: expected an object", field="customers")
+        _known(c, CUSTOMER_KEYS, where, path)
         ids.append(_get(c, "id", where, path, int, i + 1))
         points.append(_point(_get(c, "point", where, path), f"{where}.point", path, metric))
         parcel.append(float(_get(c, "parcel_kg", where, path, (int, float))))
@@ -100,6 +116,7 @@ def read_multitrip_json(path) -> MultiTripProblem:
         where = f"fleet[{k}]"
         if not isinstance(e, dict):
             raise FormatError(path, f"{where}: expected an object", field="fleet")
+        _known(e, FLEET_KEYS, where, path)
         try:
             p = preset(_get(e, "preset", where, path, str))
             overrides = _get(e, "drone", where, path, dict, {})
