@@ -31,6 +31,7 @@ BENCHMARKS = {
     "report-render": "truckdrone.benchmarks.report_render",
     "mfstsp-vds": "truckdrone.benchmarks.mfstsp_vds",
     "speed-models": "truckdrone.benchmarks.speed_models",
+    "random-plans": "truckdrone.benchmarks.random_plans",
 }
 """Benchmark name → module."""
 

@@ -166,7 +166,7 @@ def solution_to_dict(solution: Solution, problem: Problem | None = None,
                       for s in solution.sorties]
     if solution.operation_order:
         doc["operation_order"] = {str(n): list(ops) for n, ops in solution.operation_order.items()}
-    if solution.trips:
+    if solution.trips or not solution.truck_route:   # a plan without a truck says so by its (maybe empty) trips
         doc["trips"] = [{"drone": t.drone, "customers": list(t.customers), "start_s": t.start_s} for t in solution.trips]
     if evaluation is not None:
         doc["objective_s"] = to_json_value(evaluation.makespan_s if math.isfinite(evaluation.makespan_s)

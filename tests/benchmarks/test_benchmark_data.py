@@ -131,10 +131,11 @@ QUICK = {
     "tspd-agatz": ["--time-limit", "0.5"],
     "mfstsp-vds": ["--time-limit", "0.2", "--workers", "1", "--policies", "variable"],
     "speed-models": ["--models", "mfstsp-nonlinear,rh"],
+    "random-plans": ["--workers", "1"],
 }
 """Options of the --quick runs below: short searches (the sample, not the limits, is under test)."""
 SLOW = ("exact", "multitrip")
-NO_PEER_DATA = ("energy-atlas", "sustainability", "energy-checks", "report-render")
+NO_PEER_DATA = ("energy-atlas", "sustainability", "energy-checks", "report-render", "random-plans")
 """Benchmarks that read no peer data: they take --data like the others and ignore it."""
 
 

@@ -155,6 +155,13 @@ def test_solution_round_trip_is_exact(sol):
     assert dict(back.operation_order) == dict(sol.operation_order)
 
 
+def test_a_plan_without_truck_and_trips_reads_back(tmp_path):
+    # a drone-only plan that serves nobody (every parcel too heavy) is written with its empty trips
+    path = write_solution(tmp_path / "s.json", Solution())
+    back = read_solution(path).solution
+    assert back.truck_route == () and back.trips == ()
+
+
 def test_solution_file_layout_and_informative_fields(tmp_path):
     p = read_problem(examples_path("small-8"))
     sol = Solution((0, 1, 2, 3, 4, 5, 6, 8, 9), (Sortie(1, 0, (7,), 8),), {8: ("R1", "S")})
