@@ -199,29 +199,24 @@ def best_move(tour, pos, u, near, max_gap, forward, backward, old, tau, service,
         if abs(p - q) > max_gap:
             continue
         qq = q if q < p else q - 1                   # v's position once u is out
-        for kind in (INSERT_AFTER, INSERT_BEFORE):
-            at = qq + 1 if kind == INSERT_AFTER else qq
-            if at == p:
-                continue
-            lo, hi = min(p, at), max(p, at)
-            cost = _price(tour, kind, p, at, lo, hi, forward, backward, old, buf, rows, src, f, w, legs, tau, service, fly, dist,
-                          s_l, lag, s_r, sigma_d, servable, depot_rt, c1, range_m, span)
+        for kind in (INSERT_AFTER, INSERT_BEFORE, SWAP, REVERSE):
+            if kind == INSERT_AFTER or kind == INSERT_BEFORE:
+                x = qq + 1 if kind == INSERT_AFTER else qq
+                if x == p:
+                    continue
+                lo, hi = min(p, x), max(p, x)
+            elif kind == SWAP:
+                x, lo, hi = q, min(p, q), max(p, q)
+            else:
+                x = q
+                lo, hi = (p + 1, q) if p < q else (q + 1, p)
+                if hi - lo < 1 or hi >= last:
+                    continue
+            cost = _price(tour, kind, p, x, lo, hi, forward, backward, old, buf, rows, src, f, w, legs, tau, service,
+                          fly, dist, s_l, lag, s_r, sigma_d, servable, depot_rt, c1, range_m, span)
             priced += 1
             if cost < best:
-                best, best_kind, best_x = cost, kind, at
-        lo, hi = min(p, q), max(p, q)
-        cost = _price(tour, SWAP, p, q, lo, hi, forward, backward, old, buf, rows, src, f, w, legs, tau, service, fly, dist,
-                      s_l, lag, s_r, sigma_d, servable, depot_rt, c1, range_m, span)
-        priced += 1
-        if cost < best:
-            best, best_kind, best_x = cost, SWAP, q
-        lo, hi = (p + 1, q) if p < q else (q + 1, p)
-        if hi - lo >= 1 and hi < last:
-            cost = _price(tour, REVERSE, p, q, lo, hi, forward, backward, old, buf, rows, src, f, w, legs, tau, service, fly,
-                          dist, s_l, lag, s_r, sigma_d, servable, depot_rt, c1, range_m, span)
-            priced += 1
-            if cost < best:
-                best, best_kind, best_x = cost, REVERSE, q
+                best, best_kind, best_x = cost, kind, x
     return best, best_kind, p, best_x, priced
 
 
