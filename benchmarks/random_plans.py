@@ -33,6 +33,7 @@ import argparse
 import math
 import sys
 import tempfile
+import time
 import traceback
 from dataclasses import replace
 from pathlib import Path
@@ -101,7 +102,14 @@ def _stop(problem, method):
 
 
 def one_run(run: int) -> dict:
-    """Solve, re-check and write back run ``run``; the row of ``random_plans.csv``."""
+    """Solve, re-check and write back run ``run``; the row of ``random_plans.csv`` (with its run time [s])."""
+    t0 = time.perf_counter()
+    row = _checked(run)
+    row["runtime_s"] = time.perf_counter() - t0
+    return row
+
+
+def _checked(run: int) -> dict:
     row = {"run": run, "outcome": "ok", "detail": ""}
     try:
         problem, method, info = draw(run)
@@ -125,11 +133,13 @@ def one_run(run: int) -> dict:
         if result.status in ("feasible", "optimal") and not ev.feasible:
             return {**row, "outcome": "violation", "detail": "; ".join(ev.violations[:3])}
         if ev.feasible and abs(ev.makespan_s - result.evaluation.makespan_s) > MISMATCH_S:
-            return {**row, "outcome": "mismatch", "detail": f"{ev.makespan_s} vs {result.evaluation.makespan_s}"}
+            return {**row, "outcome": "mismatch",
+                    "detail": f"{ev.makespan_s} vs {result.evaluation.makespan_s}"}
         with tempfile.TemporaryDirectory() as tmp:
             path = write_solution(Path(tmp) / "plan.json", problem, result.solution, ev, format="json")
             again = evaluate(problem, read_solution(path, problem).solution)
-        same = again.feasible == ev.feasible and (not ev.feasible or abs(again.makespan_s - ev.makespan_s) <= MISMATCH_S)
+        same = again.feasible == ev.feasible and (
+            not ev.feasible or abs(again.makespan_s - ev.makespan_s) <= MISMATCH_S)
         if not same:
             return {**row, "outcome": "lost output", "detail": f"read back {again.makespan_s} vs {ev.makespan_s}"}
     except InputError as exc:

@@ -7,8 +7,10 @@ judges it by its best split into truck and drone operations
 2025) do (``docs/heuristic.md`` §"Giant-tour search"):
 
 1. start from the truck's TSP tour (OR-Tools guided local search for a tenth
-   of the time, at most 20 s; nearest neighbour when the time is short), or
-   from the giant tour of a given plan;
+   of the time, at most 20 s; nearest neighbour when the time is short; its
+   first :data:`TOUR_SOLUTIONS` solutions under a criterion without a clock,
+   so that the run depends on the seed only), or from the giant tour of a
+   given plan;
 2. improve it by a descent on neighbour lists, taking for each customer in
    turn its best improving move: move a
    node just before or after one of its nearest neighbours, swap it with one,
@@ -50,6 +52,10 @@ TRUCK_NODES = 6
 
 MAX_GAP = 25
 """Moves between nodes further apart than this along the tour are skipped (cost of pricing)."""
+
+
+TOUR_SOLUTIONS = 100
+"""OR-Tools solutions of the first tour when the stopping criterion has no clock (iterations only)."""
 
 
 class _Clock:
@@ -139,7 +145,10 @@ def _start_tour(problem: Problem, stop: StoppingCriterion, initial: Solution | N
         if sorted(tour[1:-1]) == list(range(1, c1)) and tour[0] == 0:
             return np.asarray(tour, dtype=np.int64)
     left = stop.remaining_s()
-    budget = min(0.1 * left, 20.0) if math.isfinite(left) else 2.0
+    if not math.isfinite(left):   # no clock: as many OR-Tools solutions on any machine (a safety limit of 5 s)
+        return np.asarray(truck_tour(problem.truck_time_s, list(problem.customers), 0, c1, 5.0, TOUR_SOLUTIONS),
+                          dtype=np.int64)
+    budget = min(0.1 * left, 20.0)
     if budget >= 0.3 and problem.n_customers >= 2:
         return np.asarray(truck_tour(problem.truck_time_s, list(problem.customers), 0, c1, budget), dtype=np.int64)
     return _nearest_neighbour(problem.truck_time_s, c1)
