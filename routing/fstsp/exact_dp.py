@@ -27,7 +27,12 @@ round trips J ⊆ unserved from the truck's node takes Σ_J of their durations
 launch and the delivery) or P → D (the delivery alongside the block, which
 ends after the longer of the two) — the evaluator's block, which starts when
 the drone is on the truck there and ends before its next launch.  A block at
-the end depot is never needed: one at the start depot takes as long.  The endurance test
+the end depot is never needed: one at the start depot takes as long.
+Under Murray & Chu's ``relaunch_overlaps_launch`` a relaunch may overlap the
+wait for the drone recovered just before it, so an operation that ends with
+the recovery first also leads to a state Q labelled with the earliest start
+of that relaunch (max(end of recovery − s_L, arrival + s_R)), from which only
+the relaunch (then the delivery) may follow.  The endurance test
 of the rules is exact per transition: delaying a launch to meet it (the
 evaluator's backward edge) would delay the truck by as much, so it never
 helps.  The objective is the truck's arrival at c + 1 (after its last arc)
@@ -77,24 +82,21 @@ def estimated_s(problem: Problem) -> float:
 
 def memory_bytes(problem: Problem) -> float:
     """Memory of the programme's tables [bytes]: states and their predecessors, the operation
-    table (four variants with truck service times), the paths."""
+    table (one variant per start and end phase), the paths."""
     c = problem.n_customers
     served = bool(np.any(np.asarray(problem.truck_service_s)[1:c + 1] > 0))
+    overlap = problem.rules.relaunch_overlaps_launch
     full = 2.0 ** c
-    return 2 * (c + 2) * full * 21 + (4 if served else 1) * (c + 1) ** 2 * full * 9 + (c + 1) * full * (2 * c + 1)
+    variants = (2 if served else 1) * (1 + served + overlap)
+    return (2 + overlap) * (c + 2) * full * 21 + variants * (c + 1) ** 2 * full * 9 + (c + 1) * full * (2 * c + 1)
 
 
 def supports(problem: Problem) -> bool:
-    """Whether :func:`solve_dp` applies: one drone, the driver does all, the truck at the depots.
-
-    Rules with ``relaunch_overlaps_launch`` are refused: there the start of a
-    relaunch depends on when the recovery could have started without waiting,
-    which the state's one time label does not keep.
-    """
+    """Whether :func:`solve_dp` applies: one drone, the driver does all, the truck at the depots, and
+    tables within :data:`DP_MEMORY_BYTES`."""
     r = problem.rules
     return (len(problem.uavs) == 1 and r.require_driver and r.require_truck_at_depot
-            and not r.relaunch_overlaps_launch and 1 <= problem.n_customers <= DP_MAX_CUSTOMERS
-            and memory_bytes(problem) <= DP_MEMORY_BYTES)
+            and 1 <= problem.n_customers <= DP_MAX_CUSTOMERS and memory_bytes(problem) <= DP_MEMORY_BYTES)
 
 
 def solve_dp(problem: Problem, deadline: float) -> tuple[Solution, float] | None:
@@ -116,20 +118,29 @@ def solve_dp(problem: Problem, deadline: float) -> tuple[Solution, float] | None
     from truckdrone.routing.fstsp.exact_dp_loops import sweep, tables   # compiled: numba loads on first use
 
     served = bool(np.any(sigma[1:c + 1] > 0))
-    op, opj, hp_last, parents = tables(tau, sigma, c, served, holds, lag, float(dtype.recovery_time_s),
+    overlap = rules.relaunch_overlaps_launch
+    pairs = [(start, ending) for start in ((0, 1) if served else (0,))
+             for ending in (0, *((1,) if served else ()), *((2,) if overlap else ()))]
+    vidx = np.full((2, 3), -1, dtype=np.int64)
+    for v, (start, ending) in enumerate(pairs):
+        vidx[start, ending] = v
+    var_start = np.array([a for a, _ in pairs], dtype=np.int64)
+    var_end = np.array([b for _, b in pairs], dtype=np.int64)
+    op, opj, hp_last, parents = tables(tau, sigma, c, var_start, var_end, holds, lag, float(dtype.recovery_time_s),
                                         _WINDOWS[rules.endurance_window], table.candidate,
                                         np.ascontiguousarray(table.flight), np.ascontiguousarray(table.end))
     block = _round_trip_blocks(problem, table, uav.id)
     # states: value[phase, node, U], phase 0 = P (delivery pending), 1 = D; a source is (phase · 2^c + U) · n + node
-    value = np.full((2, n, full), np.inf)
+    phases = 3 if overlap else 2
+    value = np.full((phases, n, full), np.inf)
     value[1, 0, 0] = 0.0
-    pred = (np.full((2, n, full), -1, dtype=np.int8), np.full((2, n, full), -1, dtype=np.int64),
-            np.full((2, n, full), -1, dtype=np.int32))         # kind, flat source, j (a set J for a block)
+    pred = (np.full((phases, n, full), -1, dtype=np.int8), np.full((phases, n, full), -1, dtype=np.int64),
+            np.full((phases, n, full), -1, dtype=np.int32))    # kind, flat source, j (a set J for a block)
     final = np.array([np.inf, -1.0, -1.0, -1.0])
     for u0 in range(0, full, _CHUNK):
         if time.perf_counter() > deadline:
             return None
-        sweep(u0, min(u0 + _CHUNK, full), c, value, pred, final, tau, sigma, op, opj,
+        sweep(u0, min(u0 + _CHUNK, full), c, value, pred, final, tau, sigma, op, opj, vidx,
                np.zeros((1, 1)) if block is None else block, block is not None, served)
     if final[1] < 0:
         return None
@@ -206,7 +217,7 @@ def _rebuild(problem, chain, pred, parents, hp_last, drone: int, full: int, n: i
             new_u = (full - 1) if target[0] == "final" else target[1]
             w = new_u & ~u & ~(1 << (j - 1)) & ~((1 << (k - 1)) if k != c1 else 0)
             kb = k - 1 if k != c1 else problem.n_customers
-            orders[node] += [f"L{drone}"] + (["S"] if ph == 0 else [])
+            orders[node] += [f"L{drone}"] + (["S"] if ph in (0, 2) else [])
             for m in _path(parents, node, w, int(hp_last[node][w, kb])) if w else []:
                 route.append(m)
                 orders[m] = ["S"]

@@ -7,22 +7,25 @@ import numpy as np
 
 
 @numba.njit(cache=True)
-def tables(tau, sigma, c, served, holds, lag, rec, window, cand, flight, end):
+def tables(tau, sigma, c, var_start, var_end, holds, lag, rec, window, cand, flight, end):
     """Truck paths and the best operation of every (start, customer set, end), once per instance.
 
     An operation from i that serves S (the drone's customer j and the truck's
     path W = S − j) and ends at k takes the same time whenever it starts, so
     ``op[v, i, kb, S]`` is its least duration [s] over j (``inf`` if none is
-    feasible) and ``opj[v, i, kb, S]`` that j, for the variants v = (phase at i,
-    order at k): 0 = (D, delivery first), 1 = (D, recovery first), 2 = (P,
-    delivery first), 3 = (P, recovery first); only v = 0 without truck service
-    times (``served`` False).  kb = k − 1, kb = c for the end depot.
+    feasible) and ``opj[v, i, kb, S]`` that j, for the variants v: the phase at
+    i, ``var_start[v]`` (0 = D, 1 = P: the delivery at i follows the launch),
+    and the end at k, ``var_end[v]`` (0: delivery, then recovery, → D; 1:
+    recovery first, → P; 2: recovery first with the relaunch overlapping the
+    wait (``relaunch_overlaps_launch``), → Q, whose label is the earliest start
+    of that relaunch: max(end of recovery − s_L, arrival + s_R)).
+    kb = k − 1, kb = c for the end depot.
     ``last[i, W, kb]`` is the customer index of the last node of the best path
     i → W → k (-1 for W empty) and ``parent[i, W, l]`` the customer index
     before l + 1 on the best path from i through W ending at l + 1 (-1 after i).
     """
     full = 1 << c
-    variants = 4 if served else 1
+    variants = len(var_start)
     op = np.full((variants, c + 1, c + 1, full), np.inf)
     opj = np.zeros((variants, c + 1, c + 1, full), dtype=np.int8)
     parent = np.full((c + 1, full, c), -1, dtype=np.int8)
@@ -75,8 +78,9 @@ def tables(tau, sigma, c, served, holds, lag, rec, window, cand, flight, end):
                 ready = lag[i] + flight[i, j, k]
                 limit = end[i, j, k]
                 for v in range(variants):
-                    pending = v >= 2
-                    serve_first = v % 2 == 0
+                    pending = var_start[v] == 1
+                    serve_first = var_end[v] == 0
+                    overlap = var_end[v] == 2
                     if kb == c and not serve_first:
                         continue
                     base = holds[i] + (sigma[i] if pending else 0.0)
@@ -92,8 +96,11 @@ def tables(tau, sigma, c, served, holds, lag, rec, window, cand, flight, end):
                         if window == 2 and i != 0 and start + rec > limit + 1e-9:
                             continue
                         s = mask | (1 << jb)
-                        if start + rec < op[v, i, kb, s]:
-                            op[v, i, kb, s] = start + rec
+                        label = start + rec
+                        if overlap:                          # holds[k] is s_L at a customer k
+                            label = max(label - holds[k], base + hp[kb, mask] + rec)
+                        if label < op[v, i, kb, s]:
+                            op[v, i, kb, s] = label
                             opj[v, i, kb, s] = j
     return op, opj, last, parent
 
@@ -108,12 +115,14 @@ def _improve(value, pred, ph, u, node, v, kind, src, j):
 
 
 @numba.njit(cache=True)
-def sweep(u0, u1, c, value, pred, final, tau, sigma, op, opj, block, has_block, served):
+def sweep(u0, u1, c, value, pred, final, tau, sigma, op, opj, vidx, block, has_block, served):
     """The transitions out of every state with U in u0 … u1 − 1 (see the module's description).
 
-    ``final`` = [makespan, kind, source, j] of the best complete plan so far.  Without truck
-    service times (``served`` False) a state P equals its state D, so only D states launch
-    and an operation ends in D.
+    ``final`` = [makespan, kind, source, j] of the best complete plan so far.  Phases: 0 = P,
+    1 = D, 2 = Q (present with ``relaunch_overlaps_launch``: only a relaunch may follow).
+    ``vidx[start, end]`` is the variant of ``op`` (see :func:`tables`), -1 if absent.  Without
+    truck service times (``served`` False) a state P equals its state D, so only D and Q
+    states launch and an operation ends in D or Q.
     """
     c1 = c + 1
     n = c + 2
@@ -136,13 +145,13 @@ def sweep(u0, u1, c, value, pred, final, tau, sigma, op, opj, block, has_block, 
                     _improve(value, pred, 0, u | (1 << mb), mb + 1, t + tau[i, mb + 1], 1, src, -1)
         if rem == 0:
             continue
-        for ph in range(0 if served else 1, 2):
+        for ph in range(0 if served else 1, value.shape[0]):
             for i in range(c + 1):
                 t = value[ph, i, u]
                 if t == np.inf:
                     continue
                 src = (ph * full + u) * n + i
-                if has_block:                                           # a block of round trips J at i
+                if has_block and ph < 2:                                # a block of round trips J at i
                     sub = rem
                     while sub:
                         dur = block[sub, i]
@@ -153,19 +162,24 @@ def sweep(u0, u1, c, value, pred, final, tau, sigma, op, opj, block, has_block, 
                                 _improve(value, pred, 0, u | sub, i, t + dur, 4, src, sub)
                                 _improve(value, pred, 1, u | sub, i, t + max(dur, sigma[i]), 4, src, sub)
                         sub = (sub - 1) & rem
-                first = 0 if ph == 1 else 2                             # variants of op at this phase
-                done = t + op[first, i, c, rem]                         # ending at the depot: S is all the rest
+                start = 0 if ph == 1 or (ph == 2 and not served) else 1   # the launch's phase: D, or P (delivery next)
+                v0 = vidx[start, 0]
+                done = t + op[v0, i, c, rem]                            # ending at the depot: S is all the rest
                 if done < final[0]:
-                    final[0], final[1], final[2], final[3] = done, 2, src, opj[first, i, c, rem]
+                    final[0], final[1], final[2], final[3] = done, 2, src, opj[v0, i, c, rem]
                 for kb in range(c):
                     if not (rem >> kb) & 1:
                         continue
                     free = rem & ~(1 << kb)
                     sub = free
                     while sub:
-                        for order in range(2 if served else 1):        # 0: delivery first (-> D), 1: recovery first (-> P)
-                            v = t + op[first + order, i, kb, sub]
-                            if v < value[1 - order, kb + 1, u | sub | (1 << kb)]:
-                                _improve(value, pred, 1 - order, u | sub | (1 << kb), kb + 1, v, 3 - order, src,
-                                         opj[first + order, i, kb, sub])
+                        for ending in range(3):                          # -> D, -> P, -> Q
+                            var = vidx[start, ending]
+                            if var < 0:
+                                continue
+                            target = 1 if ending == 0 else (0 if ending == 1 else 2)
+                            v = t + op[var, i, kb, sub]
+                            if v < value[target, kb + 1, u | sub | (1 << kb)]:
+                                _improve(value, pred, target, u | sub | (1 << kb), kb + 1, v, (3, 2, 5)[ending], src,
+                                         opj[var, i, kb, sub])
                         sub = (sub - 1) & free

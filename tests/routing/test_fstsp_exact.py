@@ -129,8 +129,8 @@ def brute_force_of(case) -> tuple[Problem, float]:
     return _BRUTE[case]
 
 
-RUNS = [(case, "cp-sat") for case in CASES if not RULES[case[0]].allow_return_to_launch] + [(case, "dp") for case in CASES
-                                               if case[2] == 1 and not RULES[case[0]].relaunch_overlaps_launch]
+RUNS = ([(case, "cp-sat") for case in CASES if not RULES[case[0]].allow_return_to_launch]
+        + [(case, "dp") for case in CASES if case[2] == 1])
 
 
 @pytest.mark.parametrize("case,method", RUNS, ids=[f"{m}-{r}-c{c}-k{k}" for (r, c, k, _, _), m in RUNS])
