@@ -30,6 +30,9 @@ from truckdrone.energy.task_table import DEFAULT_SOC_GRID, PAPER_SPEEDS_M_S, Soc
 EXHAUSTIVE_MAX_TASKS = 8
 """Largest task set whose orders are all enumerated (8! = 40 320)."""
 
+SEARCH_MAX_TASKS = 200
+"""Most tasks whose best or worst order is searched for (``best_order``: memory and time grow as n³)."""
+
 SPEED_RULES = ("battery", "energy")
 
 
@@ -287,8 +290,12 @@ class TaskPlanner:
 
         Exhaustive up to :data:`EXHAUSTIVE_MAX_TASKS` tasks; beyond, a
         best-improvement local search (swap and insertion moves) from
-        heaviest-longest-first (or its reverse for ``worst``).
+        heaviest-longest-first (or its reverse for ``worst``), up to
+        :data:`SEARCH_MAX_TASKS` tasks (each round scores about 1.5 n² orders).
         """
+        if len(self.tasks) > SEARCH_MAX_TASKS:
+            raise SpecError("tasks", f"{len(self.tasks)} tasks: the best and worst orders are searched for at most "
+                            f"{SEARCH_MAX_TASKS} (a round of the search scores about 1.5 n² orders of n tasks)")
         if len(self.tasks) <= EXHAUSTIVE_MAX_TASKS:
             ranked, _, _ = self.rank_orders()
             return [int(i) for i in ranked[-1 if worst else 0]]

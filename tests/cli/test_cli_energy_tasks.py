@@ -91,3 +91,14 @@ def test_other_input_errors_exit_2(capsys, tmp_path):
     assert status == 2 and "speed" in err
     status, _, err = run(capsys, "--tasks", SET_A, "--model", "fixed-time")
     assert status == 2 and "no power curve" in err
+
+
+def test_best_order_of_too_many_tasks_is_refused_at_once(capsys, tmp_path):
+    from truckdrone.energy.tasks import SEARCH_MAX_TASKS
+
+    path = tmp_path / "many.csv"
+    path.write_text("task,payload_g,distance_m\n" + "".join(f"T{i},50,{100 + i}\n" for i in range(SEARCH_MAX_TASKS + 1)))
+    code, out, err = run(capsys, "--tasks", str(path), "--order", "best")
+    assert code == 2 and out == ""
+    assert err.strip() == (f"error: tasks: {SEARCH_MAX_TASKS + 1} tasks: the best and worst orders are searched for "
+                           f"at most {SEARCH_MAX_TASKS} (a round of the search scores about 1.5 n² orders of n tasks)")
