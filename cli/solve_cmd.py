@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import math
 import os
 import time
@@ -125,12 +126,32 @@ def _time_limit_s(args) -> float | None:
     return None if args.iterations is not None else DEFAULT_TIME_LIMIT_S
 
 
+@contextlib.contextmanager
+def _memory_budget(gib: float | None):
+    """``TRUCKDRONE_MAX_MEMORY_GIB`` set to ``gib`` while the command runs (None: as it is)."""
+    if gib is None:
+        yield
+        return
+    if not gib > 0:
+        raise InputError(f"--max-memory must be a positive number of GiB, got {gib}")
+    old = os.environ.get("TRUCKDRONE_MAX_MEMORY_GIB")
+    os.environ["TRUCKDRONE_MAX_MEMORY_GIB"] = repr(float(gib))
+    try:
+        yield
+    finally:
+        if old is None:
+            del os.environ["TRUCKDRONE_MAX_MEMORY_GIB"]
+        else:
+            os.environ["TRUCKDRONE_MAX_MEMORY_GIB"] = old
+
+
 def cmd_solve(args):
+    with _memory_budget(args.max_memory):
+        return _cmd_solve(args)
+
+
+def _cmd_solve(args):
     started = time.perf_counter()
-    if args.max_memory is not None:
-        if not args.max_memory > 0:
-            raise InputError(f"--max-memory must be a positive number of GiB, got {args.max_memory}")
-        os.environ["TRUCKDRONE_MAX_MEMORY_GIB"] = repr(float(args.max_memory))
     if args.time_limit is not None and not args.time_limit > 0:
         raise InputError(f"--time-limit must be positive, got {args.time_limit}")
     if args.bound is not None and not args.bound > 0:

@@ -1,6 +1,7 @@
 """``truckdrone solve``: JSON contract, written files, and input errors."""
 
 import json
+import os
 
 import pytest
 
@@ -102,6 +103,7 @@ def test_a_sortie_table_over_the_memory_budget_is_refused_before_it_is_built(cap
     assert code == 2 and len(err) == 1
     assert err[0].startswith("error: sortie table: 22 nodes need") and "--max-memory" in err[0]
     assert not out.exists()
+    assert "TRUCKDRONE_MAX_MEMORY_GIB" not in os.environ   # the option holds for its command only
     monkeypatch.setenv("TRUCKDRONE_MAX_MEMORY_GIB", "lots")
     assert main(["solve", str(examples_path("uniform-20.json")), "--time-limit", "2"]) == 2
     assert "TRUCKDRONE_MAX_MEMORY_GIB: expected a number" in capsys.readouterr().err
