@@ -52,6 +52,7 @@ from truckdrone.routing import sorties as sortie_energy
 from truckdrone.routing.evaluate import required_operations
 from truckdrone.routing.problem import DroneType, Problem
 from truckdrone.routing.solution import Solution, Sortie
+from truckdrone.routing.sortie_table import BYTES_PER_SORTIE, memory_budget_bytes, sortie_table
 
 
 def split_applies(problem: Problem) -> str | None:
@@ -142,6 +143,13 @@ class Splitter:
         model = dtype.model
         self.range_m = model.range_m_limit if isinstance(model, FixedRange) else None
         self.limitless = isinstance(model, Unlimited)
+        # an energy model's endurance windows End(i, j, k) from the sortie table when it fits the memory
+        # budget (one look-up per arc instead of a flight-energy evaluation), else computed per batch
+        self.end_table = None
+        if not self.limitless and self.range_m is None:
+            n = c1 + 1
+            if BYTES_PER_SORTIE * float(n) ** 3 <= memory_budget_bytes():
+                self.end_table = sortie_table(problem, dtype).end
         self._pair_cache = self._pairs()
 
     # --- arc costs ---------------------------------------------------------------------------------
@@ -220,7 +228,10 @@ class Splitter:
         idx = np.nonzero(valid)
         if not idx[0].size:
             return ok
-        end = sortie_energy.endurance_s(self.problem, self.dtype, [ti[idx], tj[idx], tk[idx]])
+        if self.end_table is not None:
+            end = self.end_table[ti[idx], tj[idx], tk[idx]]
+        else:
+            end = sortie_energy.endurance_s(self.problem, self.dtype, [ti[idx], tj[idx], tk[idx]])
         if self.window == "takeoff_to_touchdown":
             used = span_s[idx] - self.lag[ti[idx]]
         elif self.window == "flight_plus_recovery":
