@@ -1,11 +1,13 @@
-"""Compiled split labels and best giant-tour moves for drones without an energy model.
+"""Compiled split labels and best giant-tour moves.
 
-When the drone's endurance is unlimited or a flying-distance limit
-(:class:`energy.models.fixed.Unlimited`, :class:`energy.models.fixed.FixedRange`,
-as in Agatz et al.'s TSP-D), an arc of the split (:mod:`routing.fstsp.split`)
-depends on the tour's nodes and a few arrays only, so the labels of a tour
-and the best move of a node are computed in compiled loops (numba) rather
-than batched numpy (:meth:`routing.fstsp.split.Splitter.move_costs`).  The
+An arc of the split (:mod:`routing.fstsp.split`) depends on the tour's nodes
+and a few arrays only when the drone's endurance is unlimited, a
+flying-distance limit (:class:`energy.models.fixed.Unlimited`,
+:class:`energy.models.fixed.FixedRange`, as in Agatz et al.'s TSP-D), or an
+energy model whose windows End(i, j, k) the splitter holds as a table
+(``Splitter.end_table``), so the labels of a tour and the best move of a node
+are computed in compiled loops (numba) rather than batched numpy
+(:meth:`routing.fstsp.split.Splitter.move_costs`).  The
 moves and their order are those of :class:`routing.fstsp.tspd_search._Search`:
 for each of the node's nearest neighbours within ``max_gap`` positions,
 insertion just after it, just before it, a swap with it, and the 2-opt
@@ -25,21 +27,31 @@ INSERT_AFTER, INSERT_BEFORE, SWAP, REVERSE = 0, 1, 2, 3
 """Kinds of move returned by :func:`best_move`."""
 
 
+WINDOWS = {"takeoff_to_touchdown": 0, "flight_plus_recovery": 1, "launch_to_recovery_end": 2}
+
+
+def applies(splitter) -> bool:
+    """Whether the kernels price ``splitter``'s arcs: no energy model, or its windows as a table."""
+    return splitter.limitless or splitter.range_m is not None or splitter.end_table is not None
+
+
 def arrays(splitter) -> tuple:
     """The arrays and constants the kernels read, from a :class:`routing.fstsp.split.Splitter`."""
     model = splitter.dtype.model
-    assert isinstance(model, (Unlimited, FixedRange))
+    assert isinstance(model, (Unlimited, FixedRange)) or splitter.end_table is not None
     range_m = np.inf if splitter.range_m is None else float(splitter.range_m)
+    table = splitter.end_table if splitter.end_table is not None else np.full((1, 1, 1), np.inf)
     return (np.ascontiguousarray(splitter.tau), np.ascontiguousarray(splitter.service),
             np.ascontiguousarray(splitter.fly), np.ascontiguousarray(splitter.dist),
             np.ascontiguousarray(splitter.s_l), np.ascontiguousarray(splitter.lag), splitter.s_r,
             splitter.sigma_drone, np.ascontiguousarray(splitter.servable), splitter.depot_round_trip,
-            splitter.end_depot, range_m, splitter.span)
+            splitter.end_depot, range_m, np.ascontiguousarray(table), splitter.end_table is not None,
+            WINDOWS[splitter.window], splitter.span)
 
 
 @numba.njit(cache=True)
 def _row(w, length, out, legs, tau, service, fly, dist, s_l, lag, s_r, sigma_d, servable, depot_rt, c1, range_m,
-         span):
+         table, tabled, window, span):
     """Arc costs ``out[d]`` (d = 1 … span) from the first of the nodes ``w`` (``length`` of them real);
     ``legs`` is scratch space of span + 1."""
     out[:] = np.inf
@@ -66,14 +78,25 @@ def _row(w, length, out, legs, tau, service, fly, dist, s_l, lag, s_r, sigma_d, 
             skip = tau[w[e - 1], w[e + 1]] - tau[w[e - 1], tj] - tau[tj, w[e + 1]] - service[tj]
             truck = legs[d] - service[tk] + skip
             flight = fly[ti, tj] + fly[tj, tk] + sigma_d
-            op = max(s_l[ti] + truck, lag[ti] + flight) + s_r + service[tk]
+            span_s = max(s_l[ti] + truck, lag[ti] + flight)
+            if tabled:                               # the energy model's window End(i, j, k)
+                if window == 0:
+                    used = span_s - lag[ti]
+                elif window == 1:
+                    used = flight + s_r
+                else:
+                    used = (flight + s_l[0] if ti == 0 else span_s) + s_r
+                if table[ti, tj, tk] < used - 1e-9:
+                    continue
+            op = span_s + s_r + service[tk]
             if op < best:
                 best = op
         out[d] = best
 
 
 @numba.njit(cache=True)
-def labels(tour, tau, service, fly, dist, s_l, lag, s_r, sigma_d, servable, depot_rt, c1, range_m, span):
+def labels(tour, tau, service, fly, dist, s_l, lag, s_r, sigma_d, servable, depot_rt, c1, range_m, table, tabled,
+           window, span):
     """Forward and backward labels of ``tour`` [s] (:meth:`routing.fstsp.split.Splitter.labels`) and its
     arc costs ``rows[r, d]`` (position r to r + d)."""
     last = len(tour) - 1
@@ -85,7 +108,7 @@ def labels(tour, tau, service, fly, dist, s_l, lag, s_r, sigma_d, servable, depo
         for x in range(length):
             w[x] = tour[r + x]
         _row(w, length, rows[r], legs, tau, service, fly, dist, s_l, lag, s_r, sigma_d, servable, depot_rt, c1,
-             range_m, span)
+             range_m, table, tabled, window, span)
     forward = np.full(last + 1, np.inf)
     forward[0] = 0.0
     for k in range(1, last + 1):
@@ -109,7 +132,7 @@ def labels(tour, tau, service, fly, dist, s_l, lag, s_r, sigma_d, servable, depo
 
 @numba.njit(cache=True)
 def _price(tour, kind, p, x, a, b, forward, backward, old, buf, rows, src, f, w, legs, tau, service, fly, dist,
-           s_l, lag, s_r, sigma_d, servable, depot_rt, c1, range_m, span):
+           s_l, lag, s_r, sigma_d, servable, depot_rt, c1, range_m, table, tabled, window, span):
     """Split cost of ``tour`` changed by one move on positions a … b (see :func:`best_move`).
 
     An arc whose nodes all keep their order, shifted by s positions, costs what the arc s
@@ -151,7 +174,7 @@ def _price(tour, kind, p, x, a, b, forward, backward, old, buf, rows, src, f, w,
         for y in range(length):
             w[y] = buf[r + y - r0]
         _row(w, length, rows[r - r0], legs, tau, service, fly, dist, s_l, lag, s_r, sigma_d, servable, depot_rt,
-             c1, range_m, span)
+             c1, range_m, table, tabled, window, span)
     for k in range(r0, a):
         f[k - r0] = forward[k]
     if a == 0:
@@ -174,7 +197,7 @@ def _price(tour, kind, p, x, a, b, forward, backward, old, buf, rows, src, f, w,
 
 @numba.njit(cache=True)
 def best_move(tour, pos, u, near, max_gap, forward, backward, old, tau, service, fly, dist, s_l, lag, s_r, sigma_d,
-              servable, depot_rt, c1, range_m, span):
+              servable, depot_rt, c1, range_m, table, tabled, window, span):
     """The cheapest move of node ``u``: (split cost [s], kind, position p of u, target, moves priced).
 
     ``forward``, ``backward`` and ``old`` are the labels and arcs of ``tour`` (:func:`labels`).
@@ -213,7 +236,8 @@ def best_move(tour, pos, u, near, max_gap, forward, backward, old, tau, service,
                 if hi - lo < 1 or hi >= last:
                     continue
             cost = _price(tour, kind, p, x, lo, hi, forward, backward, old, buf, rows, src, f, w, legs, tau, service,
-                          fly, dist, s_l, lag, s_r, sigma_d, servable, depot_rt, c1, range_m, span)
+                          fly, dist, s_l, lag, s_r, sigma_d, servable, depot_rt, c1, range_m, table, tabled,
+                          window, span)
             priced += 1
             if cost < best:
                 best, best_kind, best_x = cost, kind, x

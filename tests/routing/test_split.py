@@ -16,6 +16,7 @@ from truckdrone.routing.fstsp.split import Splitter, giant_tour, split_applies
 from truckdrone.routing.fstsp.tspd_search import solve_tspd
 from truckdrone.routing.problem import Rules
 from truckdrone.routing.solution import Solution, Sortie
+from truckdrone.routing.sortie_table import sortie_table
 from truckdrone.routing.stop import MaxIterations, MaxRuntime
 
 
@@ -155,24 +156,45 @@ def test_search_plan_passes_the_evaluator_under_a_range_limit():
                <= 60.0 + 1e-9 for s in res.solution.sorties)
 
 
-@pytest.mark.parametrize("case", CASES)
+def _energy_problem(rules, energy, handling):
+    """A 24-customer problem whose drone has an energy model (the splitter tabulates its windows)."""
+    from truckdrone.instances.generate import generate
+
+    s = 30.0 if handling else 0.0
+    return generate(24, seed=5, area_m=6000.0, energy=energy, rules=rules, truck_service_s=s, launch_time_s=2 * s,
+                    recovery_time_s=s, drone_service_time_s=2 * s)
+
+
+PRICED = ([("agatz", case) for case in CASES]
+          + [("energy", (Rules.tspd(), "r3", False)), ("energy", (Rules.tspd(), "mfstsp-nonlinear", False)),
+             ("energy", (Rules(), "mfstsp-nonlinear", True)),
+             ("energy", (Rules(endurance_window="flight_plus_recovery"), "r2", True)),
+             ("energy", (Rules(endurance_window="launch_to_recovery_end"), "liu", True))])
+
+
+@pytest.mark.parametrize("kind, case", PRICED)
 @pytest.mark.parametrize("max_truck_nodes", [None, 3])
-def test_compiled_moves_equal_the_batched_split_pricing(case, max_truck_nodes):
+def test_compiled_moves_equal_the_batched_split_pricing(kind, case, max_truck_nodes):
     from truckdrone.routing.fstsp.tspd_search import _Clock, _Search
 
     rng = np.random.default_rng(11)
-    p = _problem(rng, 24, **case)
+    p = _problem(rng, 24, **case) if kind == "agatz" else _energy_problem(*case)
     sp = Splitter(p, max_truck_nodes)
-    assert sp.limitless or sp.range_m is not None   # the compiled pricing applies
+    assert sp.limitless or sp.range_m is not None or sp.end_table is not None   # the compiled pricing applies
+    batched = Splitter(p, max_truck_nodes)
+    batched.end_table = None          # the reference prices every arc's energy afresh
+    if kind == "energy":              # the battery rules some sorties out
+        table = sortie_table(p, p.uavs[0].type)
+        assert (table.end < table.flight)[np.isfinite(table.flight)].any()
     compared = 0
-    for _ in range(6):
+    for _ in range(6 if kind == "agatz" else 2):
         tour = np.concatenate([[0], rng.permutation(np.arange(1, 25)), [25]])
         search = _Search(sp, tour, rng, _Clock(MaxRuntime(60)))
-        forward, backward = sp.labels(tour)
+        forward, backward = batched.labels(tour)
         assert np.allclose(search.forward, forward, rtol=1e-12) and np.allclose(search.backward, backward, rtol=1e-12)
         for u in range(1, 25):
             moves = list(search._candidates(u))
-            costs = sp.move_costs(moves, forward, backward)
+            costs = batched.move_costs(moves, forward, backward)
             got = search.best_move(u)
             if not costs or min(costs) >= search.cost - 1e-9:
                 assert got is None
@@ -182,4 +204,4 @@ def test_compiled_moves_equal_the_batched_split_pricing(case, max_truck_nodes):
             assert np.array_equal(got[1], moves[i][0]) and got[2:] == moves[i][1:]
             assert sp.split(got[1]).cost_s == pytest.approx(got[0], rel=1e-12)
             compared += 1
-    assert compared > 20
+    assert compared > (20 if kind == "agatz" else 5)
