@@ -155,13 +155,11 @@ def test_auto_uses_the_dynamic_programme_for_one_drone():
     assert any(line.startswith("dynamic programme: optimum") for line in lines)
     with pytest.raises(InputError):
         solve_exact(tiny(*CASES[1]), method="dp")
-    # Murray & Chu's overlapping relaunch is beyond the programme's one time label: CP-SAT instead
+    # Murray & Chu's overlapping relaunch: the programme's state Q (earliest start of the relaunch)
     mc = tiny(*CASES[4])
-    with pytest.raises(InputError):
-        solve_exact(mc, method="dp")
     lines = []
-    solve_exact(mc, time_limit_s=30.0, log=lines.append)
-    assert not any(line.startswith("dynamic programme") for line in lines)
+    assert solve_exact(mc, time_limit_s=30.0, log=lines.append).status == "optimal"
+    assert any(line.startswith("dynamic programme: optimum") for line in lines)
     # the CP-SAT model pairs a relaunch with its recovery through one drone's busy intervals
     with pytest.raises(InputError, match="relaunch_overlaps_launch"):
         solve_exact(tiny("mc", 4, 2, "fixed-time", 5), time_limit_s=5.0)
