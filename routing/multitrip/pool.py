@@ -152,6 +152,9 @@ def enumerate_trips(problem: MultiTripProblem, max_trips: int = 2_000_000, max_s
                 break
             survivors = []
             for lo in range(0, level.shape[0], CHUNK_ROWS):
+                if time.perf_counter() - t0 > time_limit_s:     # within a level too: a level may be long
+                    pool.complete = False
+                    break
                 seqs = level[lo:lo + CHUNK_ROWS]
                 c0 = time.perf_counter()
                 data = evaluate_trips(problem, k, seqs)
@@ -177,6 +180,8 @@ def enumerate_trips(problem: MultiTripProblem, max_trips: int = 2_000_000, max_s
                         pool.add(k, seqs[row], data, row)
                 survivors.append(seqs[grow])
             frontier = np.concatenate(survivors) if survivors else np.empty((0, size), dtype=np.intp)
+            if not pool.complete and time.perf_counter() - t0 > time_limit_s:
+                break
             if size >= cls.max_parcels or frontier.shape[0] == 0:
                 break
             if max_size is not None and size >= max_size:

@@ -116,7 +116,10 @@ def solve_pool(problem: MultiTripProblem, pool: TripPool, time_limit_s: float, s
     lst = [int(math.floor(s * TIME_SCALE + 1e-6)) if s * TIME_SCALE < ub else ub for s in pool.latest_start_s]
     x = [model.new_bool_var(f"x{t}") for t in range(n)]
     starts, ends, intervals = [], [], []
+    building = t_start + BUILD_SHARE * time_limit_s
     for t in range(n):
+        if t % 1000 == 999 and time.perf_counter() > building:   # no time left to solve what is built
+            return PoolSolution(None, False, False, None, ())
         s = model.new_int_var(0, max(lst[t], 0), f"s{t}")
         tk = turn[cls_of[t]]
         if rel[t] > dur[t]:                 # the release end can bind: variable length
@@ -157,7 +160,8 @@ def solve_pool(problem: MultiTripProblem, pool: TripPool, time_limit_s: float, s
         used[k] = u
         if members:
             model.add_cumulative([intervals[t] for t in members], [1] * len(members), u)
-            _mandatory_cuts(model, members, x, lst, [max(dur[t], rel[t]) + turn[k] for t in members], cls.count)
+            _mandatory_cuts(model, members, x, lst, [max(dur[t], rel[t]) + turn[k] for t in members], cls.count,
+                            t_start + CUT_SHARE * time_limit_s)
             model.add(sum((dur[t] + turn[k]) * x[t] for t in members) <= cls.count * (cmax + turn[k]))
             for t in members:
                 model.add(u >= 1).only_enforce_if(x[t])
@@ -212,7 +216,17 @@ def solve_pool(problem: MultiTripProblem, pool: TripPool, time_limit_s: float, s
     return PoolSolution(_assign(problem, pool, values, dur, rel, turn, cls_of), optimal, False, bound, tuple(stages))
 
 
-def _mandatory_cuts(model, members, x, lst, earliest_end, count) -> None:
+BUILD_SHARE = 0.6
+"""Share of the time limit by which the trips' variables must be built, else the pool is not solved."""
+
+CUT_SHARE = 0.2
+"""Share of the time limit by which the mandatory-trip cuts must be built (they only strengthen the model)."""
+
+MAX_CUT_TERMS = 1_000_000
+"""Most terms of all mandatory-trip cuts of one class (45 customers: 24 million)."""
+
+
+def _mandatory_cuts(model, members, x, lst, earliest_end, count, deadline: float) -> None:
     """At the latest start τ of each trip: Σ x_t ≤ count over the trips surely flying at τ.
 
     A trip that may leave no later than its latest start and cannot end
@@ -221,14 +235,27 @@ def _mandatory_cuts(model, members, x, lst, earliest_end, count) -> None:
     give the relaxation the time windows the cumulative constraint alone
     does not (Cheng et al.'s Set_A1_Cust_15_3, objective ``travel``: root
     bound 4338 → 5040 s of the optimum 5575 s, proof 121 s → 12 s).
+    The cuts only strengthen the model, so they stop at ``deadline``
+    (``time.perf_counter()``) or after :data:`MAX_CUT_TERMS` terms.
     """
-    busy = [(lst[t], ee, t) for t, ee in zip(members, earliest_end) if ee > lst[t]]
+    busy = sorted((lst[t], ee, t) for t, ee in zip(members, earliest_end) if ee > lst[t])
     seen = set()
+    terms = 0
+    active: dict[int, int] = {}     # trip -> earliest end, of the trips started by τ
+    nxt = 0
     for tau in sorted({b[0] for b in busy}):
-        group = tuple(t for a, b, t in busy if a <= tau < b)
+        if time.perf_counter() > deadline or terms > MAX_CUT_TERMS:
+            return
+        while nxt < len(busy) and busy[nxt][0] <= tau:
+            active[busy[nxt][2]] = busy[nxt][1]
+            nxt += 1
+        for t in [t for t, b in active.items() if b <= tau]:
+            del active[t]
+        group = tuple(sorted(active))
         if len(group) > count and group not in seen:
             seen.add(group)
             model.add(sum(x[t] for t in group) <= count)
+            terms += len(group)
 
 
 def _work_cut(model, solver, x, dur, turn, cls_of, problem, time_limit_s) -> None:
