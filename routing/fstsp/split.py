@@ -78,6 +78,10 @@ def split_applies(problem: Problem) -> str | None:
     return None
 
 
+TABLE_MAX_NODES = 150
+"""Most nodes for which an energy model's windows are tabulated (3.4 million sorties, seconds to build)."""
+
+
 @dataclass(frozen=True)
 class SplitResult:
     """The best split of one giant tour.
@@ -143,14 +147,20 @@ class Splitter:
         model = dtype.model
         self.range_m = model.range_m_limit if isinstance(model, FixedRange) else None
         self.limitless = isinstance(model, Unlimited)
-        # an energy model's endurance windows End(i, j, k) from the sortie table when it fits the memory
-        # budget (one look-up per arc instead of a flight-energy evaluation), else computed per batch
+        # an energy model's endurance windows End(i, j, k) from the sortie table when it is small (one
+        # look-up per arc instead of a flight-energy evaluation), else computed per batch of arcs: the
+        # dense table costs n³ energy evaluations, most of them of arcs no split ever prices
         self.end_table = None
         if not self.limitless and self.range_m is None:
             n = c1 + 1
-            if BYTES_PER_SORTIE * float(n) ** 3 <= memory_budget_bytes():
+            if n <= TABLE_MAX_NODES and BYTES_PER_SORTIE * float(n) ** 3 <= memory_budget_bytes():
                 self.end_table = sortie_table(problem, dtype).end
         self._pair_cache = self._pairs()
+
+    @property
+    def compiled(self) -> bool:
+        """Whether :mod:`routing.fstsp.tspd_moves` prices this splitter's arcs: no energy model, or its table."""
+        return self.limitless or self.range_m is not None or self.end_table is not None
 
     # --- arc costs ---------------------------------------------------------------------------------
     def _pairs(self):

@@ -30,11 +30,6 @@ INSERT_AFTER, INSERT_BEFORE, SWAP, REVERSE = 0, 1, 2, 3
 WINDOWS = {"takeoff_to_touchdown": 0, "flight_plus_recovery": 1, "launch_to_recovery_end": 2}
 
 
-def applies(splitter) -> bool:
-    """Whether the kernels price ``splitter``'s arcs: no energy model, or its windows as a table."""
-    return splitter.limitless or splitter.range_m is not None or splitter.end_table is not None
-
-
 def arrays(splitter) -> tuple:
     """The arrays and constants the kernels read, from a :class:`routing.fstsp.split.Splitter`."""
     model = splitter.dtype.model

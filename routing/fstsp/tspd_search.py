@@ -186,7 +186,7 @@ class _Search:
         self.near = np.ascontiguousarray(np.vstack([np.zeros((1, near.shape[1]), dtype=np.int64), near]))
         self.moves = None
         self.compiled = None
-        if splitter.limitless or splitter.range_m is not None or splitter.end_table is not None:
+        if splitter.compiled:
             from truckdrone.routing.fstsp import tspd_moves   # compiled pricing (numba loads on first use)
             self.moves = tspd_moves
             self.compiled = tspd_moves.arrays(splitter)

@@ -180,7 +180,7 @@ def test_compiled_moves_equal_the_batched_split_pricing(kind, case, max_truck_no
     rng = np.random.default_rng(11)
     p = _problem(rng, 24, **case) if kind == "agatz" else _energy_problem(*case)
     sp = Splitter(p, max_truck_nodes)
-    assert sp.limitless or sp.range_m is not None or sp.end_table is not None   # the compiled pricing applies
+    assert sp.compiled
     batched = Splitter(p, max_truck_nodes)
     batched.end_table = None          # the reference prices every arc's energy afresh
     if kind == "energy":              # the battery rules some sorties out
