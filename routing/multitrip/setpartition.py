@@ -117,9 +117,10 @@ def solve_pool(problem: MultiTripProblem, pool: TripPool, time_limit_s: float, s
     x = [model.new_bool_var(f"x{t}") for t in range(n)]
     starts, ends, intervals = [], [], []
     building = t_start + BUILD_SHARE * time_limit_s
+    unbuilt = PoolSolution(None, False, False, None, ())      # no time left to solve what is built
     for t in range(n):
-        if t % 1000 == 999 and time.perf_counter() > building:   # no time left to solve what is built
-            return PoolSolution(None, False, False, None, ())
+        if t % 1000 == 999 and time.perf_counter() > building:
+            return unbuilt
         s = model.new_int_var(0, max(lst[t], 0), f"s{t}")
         tk = turn[cls_of[t]]
         if rel[t] > dur[t]:                 # the release end can bind: variable length
@@ -143,12 +144,16 @@ def solve_pool(problem: MultiTripProblem, pool: TripPool, time_limit_s: float, s
     other = alternative.build(model, cmax, TIME_SCALE) if alternative is not None else {}
     for c in sorted(set(covered) | set(other)):
         model.add_exactly_one([x[t] for t in by_customer.get(c, [])] + ([other[c]] if c in other else []))
+    if time.perf_counter() > building:
+        return unbuilt
     timed = any(rel[t] > dur[t] for t in range(n)) or any(lst[t] < ub for t in range(n))
     y_vars: dict = {}
     used = [_drone_load(model, problem, k, [t for t in range(n) if cls_of[t] == k], x, dur, turn, cmax, ub, y_vars)
             if not timed else None for k in range(len(problem.fleet))]
     for t in range(n):
         model.add(cmax >= ends[t]).only_enforce_if(x[t])
+    if time.perf_counter() > building:
+        return unbuilt
     # every customer's trip ends no earlier than max(D, M) of the best trip serving it
     earliest_end = [min(max(dur[t], rel[t]) for t in by_customer[c]) for c in covered if c not in other]
     model.add(cmax >= max(earliest_end, default=0))
@@ -162,17 +167,14 @@ def solve_pool(problem: MultiTripProblem, pool: TripPool, time_limit_s: float, s
             model.add_cumulative([intervals[t] for t in members], [1] * len(members), u)
             _mandatory_cuts(model, members, x, lst, [max(dur[t], rel[t]) + turn[k] for t in members], cls.count,
                             t_start + CUT_SHARE * time_limit_s)
-            model.add(sum((dur[t] + turn[k]) * x[t] for t in members) <= cls.count * (cmax + turn[k]))
+            model.add(_weighted(x, dur, members, turn[k]) <= cls.count * (cmax + turn[k]))
             for t in members:
                 model.add(u >= 1).only_enforce_if(x[t])
         else:
             model.add(u == 0)
-    energy = [int(math.ceil(e * ENERGY_SCALE)) if np.isfinite(e) else 0 for e in pool.energy_j]
-    travel, cost = _costs(problem, pool)
-    exprs = {"makespan": cmax, "energy": sum(energy[t] * x[t] for t in range(n)),
-             "flight_time": sum(dur[t] * x[t] for t in range(n)), "drones": sum(used),
-             "travel": sum(travel[t] * x[t] for t in range(n)), "energy-cost": sum(energy[t] * x[t] for t in range(n)),
-             "travel+energy-cost": sum(cost[t] * x[t] for t in range(n))}
+    if time.perf_counter() > building:
+        return unbuilt
+    exprs = _objectives(problem, pool, x, dur, cmax, used)
     solver = cp_model.CpSolver()
     solver.parameters.num_workers = _workers()
     solver.parameters.random_seed = int(seed)
@@ -187,13 +189,16 @@ def solve_pool(problem: MultiTripProblem, pool: TripPool, time_limit_s: float, s
                 model.add_hint(starts[t], min(max(int(round(chosen[t].start_s * TIME_SCALE)), 0), max(lst[t], 0)))
     stages, optimal, bound, values = [], True, None, None
     n_obj = len(problem.objective)
-    if problem.objective[0] == "makespan" and n and alternative is None:
-        _work_cut(model, solver, x, dur, turn, cls_of, problem, 0.3 * time_limit_s)
+    clock = _SolveClock(t_start + time_limit_s, SOLVE_OVERHEAD_S_PER_TRIP * n)
+    if problem.objective[0] == "makespan" and n and alternative is None and clock.left() > 0.5 * time_limit_s:
+        _work_cut(model, solver, x, dur, turn, cls_of, problem, clock, min(0.3 * time_limit_s, 0.3 * clock.left()))
     for k, name in enumerate(problem.objective):
-        left = time_limit_s - (time.perf_counter() - t_start)
-        solver.parameters.max_time_in_seconds = max(0.1, left / (n_obj - k) if k < n_obj - 1 else left)
+        left = clock.left()
+        if left < 0.1:                  # a stage that would end after the limit is not started
+            optimal = False
+            break
         model.minimize(exprs[name])
-        status = solver.solve(model)
+        status = clock.solve(solver, model, left / (n_obj - k) if k < n_obj - 1 else left)
         stages.append(solver.status_name(status))
         if status == cp_model.INFEASIBLE:
             return PoolSolution(None, False, k == 0, None, tuple(stages))
@@ -254,11 +259,11 @@ def _mandatory_cuts(model, members, x, lst, earliest_end, count, deadline: float
         group = tuple(sorted(active))
         if len(group) > count and group not in seen:
             seen.add(group)
-            model.add(sum(x[t] for t in group) <= count)
+            model.add(cp_model.LinearExpr.sum([x[t] for t in group]) <= count)
             terms += len(group)
 
 
-def _work_cut(model, solver, x, dur, turn, cls_of, problem, time_limit_s) -> None:
+def _work_cut(model, solver, x, dur, turn, cls_of, problem, clock: "_SolveClock", time_limit_s: float) -> None:
     """Add Σ (D_t + turnaround) x_t ≥ W*, W* the least total work of any partition (a short solve).
 
     With the load constraint Σ (D + turnaround) ≤ K (C_max + turnaround)
@@ -268,10 +273,9 @@ def _work_cut(model, solver, x, dur, turn, cls_of, problem, time_limit_s) -> Non
     """
     if len(problem.fleet) != 1:
         return
-    work = sum((dur[t] + turn[cls_of[t]]) * x[t] for t in range(len(x)))
+    work = _weighted(x, dur, range(len(x)), turn[cls_of[0]])
     model.minimize(work)
-    solver.parameters.max_time_in_seconds = max(0.1, time_limit_s)
-    status = solver.solve(model)
+    status = clock.solve(solver, model, time_limit_s)
     if status == cp_model.OPTIMAL:
         model.add(work >= int(round(solver.objective_value)))
     elif status == cp_model.FEASIBLE:
@@ -293,7 +297,7 @@ def _drone_load(model, problem, k, members, x, dur, turn, cmax, ub, y_vars: dict
     loads, flags = [], []
     for d in drones:
         load = model.new_int_var(0, ub + turn[k], f"load{d}")
-        model.add(load == sum((dur[t] + turn[k]) * y[t, d] for t in members))
+        model.add(load == cp_model.LinearExpr.weighted_sum([y[t, d] for t in members], [dur[t] + turn[k] for t in members]))
         model.add(cmax >= load - turn[k])
         z = model.new_bool_var(f"z{d}")
         for t in members:
@@ -304,9 +308,57 @@ def _drone_load(model, problem, k, members, x, dur, turn, cmax, ub, y_vars: dict
         flags.append(z)
     for a, b in zip(loads, loads[1:]):
         model.add(a >= b)
-    model.add(sum((dur[t] + turn[k]) * x[t] for t in members) <= len(drones) * (cmax + turn[k]))
+    model.add(_weighted(x, dur, members, turn[k]) <= len(drones) * (cmax + turn[k]))
     y_vars.update(y)
     return sum(flags)
+
+
+SOLVE_OVERHEAD_S_PER_TRIP = 1.5e-5
+"""First estimate of the time CP-SAT spends beyond its limit per trip variable (copying and presolving
+the model: 2.2 s on 177 000 trips with a 0.1-s limit); a larger measured overrun replaces it."""
+
+
+class _SolveClock:
+    """The wall-clock end of :func:`solve_pool` and the overrun of a CP-SAT call beyond its own limit.
+
+    ``max_time_in_seconds`` does not cover the copy of the model into the
+    solver nor an unfinished presolve, which on a large pool take seconds; a
+    solve is given its share minus the largest overrun seen so far (first
+    :data:`SOLVE_OVERHEAD_S_PER_TRIP` per trip).
+    """
+
+    def __init__(self, end: float, overrun_s: float) -> None:
+        self.end = end
+        self.overrun_s = overrun_s
+
+    def left(self) -> float:
+        """Seconds left for solving: to the end, less the expected overrun of one call."""
+        return self.end - time.perf_counter() - self.overrun_s
+
+    def solve(self, solver: cp_model.CpSolver, model: cp_model.CpModel, limit_s: float):
+        """``solver.solve(model)`` within ``limit_s`` (at least 0.05 s); records its overrun."""
+        solver.parameters.max_time_in_seconds = max(0.05, limit_s)
+        t = time.perf_counter()
+        status = solver.solve(model)
+        self.overrun_s = max(time.perf_counter() - t - solver.parameters.max_time_in_seconds, self.overrun_s)
+        return status
+
+
+def _weighted(x, dur, members, extra: int):
+    """Σ (D_t + extra) x_t over ``members``, built in one call (a Python sum of 10⁵ terms takes seconds)."""
+    members = list(members)
+    return cp_model.LinearExpr.weighted_sum([x[t] for t in members], [dur[t] + extra for t in members])
+
+
+def _objectives(problem: MultiTripProblem, pool: TripPool, x, dur, cmax, used) -> dict:
+    """Every objective's expression in model units."""
+    energy = [int(math.ceil(e * ENERGY_SCALE)) if np.isfinite(e) else 0 for e in pool.energy_j]
+    travel, cost = _costs(problem, pool)
+    energy_sum = cp_model.LinearExpr.weighted_sum(x, energy)
+    return {"makespan": cmax, "energy": energy_sum, "energy-cost": energy_sum,
+            "flight_time": cp_model.LinearExpr.weighted_sum(x, dur), "drones": sum(used),
+            "travel": cp_model.LinearExpr.weighted_sum(x, travel),
+            "travel+energy-cost": cp_model.LinearExpr.weighted_sum(x, cost)}
 
 
 def _costs(problem: MultiTripProblem, pool: TripPool) -> tuple[list[int], list[int]]:

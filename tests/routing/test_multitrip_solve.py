@@ -189,3 +189,24 @@ def test_drones_beyond_one_per_customer_stay_idle_and_keep_their_ids():
     assert result.objective_s == pytest.approx(reference.objective_s, rel=1e-9)
     with pytest.raises(SpecError, match="at most 10000 per class"):
         dataclasses.replace(base, fleet=(dataclasses.replace(many, count=MAX_DRONES + 1),))
+
+
+def test_pool_solve_starts_no_stage_that_would_end_after_the_limit(monkeypatch):
+    """CP-SAT's own limit excludes copying and presolving the model (seconds on 10⁵ trips): a solve
+    whose expected overrun leaves no time is not started, and the pool is reported unsolved."""
+    from ortools.sat.python import cp_model
+
+    from truckdrone.routing.multitrip import setpartition
+    from truckdrone.routing.multitrip.pool import enumerate_trips
+
+    problem = generate(6, 2, seed=3, side_m=2500.0, capacity_kg=1.6)
+    pool = enumerate_trips(problem)
+    calls = []
+    original = cp_model.CpSolver.solve
+    monkeypatch.setattr(cp_model.CpSolver, "solve", lambda self, model, *a: calls.append(1) or original(self, model, *a))
+    solved = setpartition.solve_pool(problem, pool, time_limit_s=5.0)
+    assert solved.trips is not None and solved.optimal and calls
+    calls.clear()
+    monkeypatch.setattr(setpartition, "SOLVE_OVERHEAD_S_PER_TRIP", 10.0 / len(pool))   # 10 s expected overrun
+    unsolved = setpartition.solve_pool(problem, pool, time_limit_s=5.0)
+    assert unsolved.trips is None and not unsolved.optimal and not calls
