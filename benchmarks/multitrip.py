@@ -95,12 +95,17 @@ def relaxed_row(problem, servable, time_limit_s: float) -> dict:
 
 def task(params: dict) -> list[dict]:
     """Solve one case; one row."""
-    from truckdrone.routing.multitrip import servable_customers, solve
-    problem = load(params)
+    from truckdrone.routing.multitrip import only_customers, servable_customers, solve
+    full = load(params)
+    servable, unserved = servable_customers(full)       # Murray & Raj's 100-lb parcels fit no drone
+
+    def restricted(case: dict):
+        return only_customers(load(case), servable) if unserved else load(case)
+
+    problem = restricted(params)
     result = solve(problem, method=params["method"], time_limit_s=float(params["time_limit_s"]), seed=0)
     ev = result.evaluation
     per_drone = pd.Series([t.drone for t in ev.trips]).value_counts() if ev and ev.trips else pd.Series(dtype=int)
-    servable, unserved = servable_customers(problem)
     row = {"status": result.status, "feasible": bool(ev.feasible) if ev else False,
            "makespan_s": result.objective_s, "bound_s": result.bound_s, "runtime_s": result.runtime_s,
            "energy_j": ev.energy_j if ev else np.nan, "fleet": problem.n_drones,
@@ -109,9 +114,10 @@ def task(params: dict) -> list[dict]:
            "trips_per_drone_max": int(per_drone.max()) if len(per_drone) else 0,
            "parcels_per_trip": float(np.mean([len(t.customers) for t in ev.trips])) if ev and ev.trips else 0.0,
            "unserved": len(unserved), "energy_checks": result.statistics.evaluations}
-    row.update(relaxed_row(problem, servable, float(params["time_limit_s"])))
-    row.update(pyvrp_row(problem, servable, float(params["time_limit_s"])))
-    row["cross"] = json.dumps(cross_evaluate(params, result.solution, load))
+    customers = [int(c) for c in problem.customers]
+    row.update(relaxed_row(problem, customers, float(params["time_limit_s"])))
+    row.update(pyvrp_row(problem, customers, float(params["time_limit_s"])))
+    row["cross"] = json.dumps(cross_evaluate(params, result.solution, restricted))
     return [row]
 
 

@@ -12,6 +12,10 @@
 (:func:`routing.multitrip.evaluate.evaluate`), run on every returned
 solution.  ``objective_s`` is the makespan; ``bound_s`` a proven lower
 bound of the first objective when it is the makespan (exact method).
+Customers no drone class can serve on a trip of its own are left out of
+the plan (``solution.unserved``); the plan is then infeasible and the
+status ``"infeasible"``.  :func:`only_customers` with
+:func:`servable_customers` gives the problem of the others.
 """
 
 from __future__ import annotations
@@ -21,13 +25,13 @@ from dataclasses import replace
 
 from truckdrone.energy.errors import InputError
 from truckdrone.routing.multitrip.evaluate import evaluate
-from truckdrone.routing.multitrip.problem import DroneClass, MultiTripProblem
+from truckdrone.routing.multitrip.problem import DroneClass, MultiTripProblem, only_customers
 from truckdrone.routing.multitrip.solution import MultiTripEvaluation, MultiTripSolution, Trip
 from truckdrone.routing.multitrip.trips import evaluate_trips
 from truckdrone.routing.result import Result, Statistics
 
 __all__ = ["DroneClass", "MultiTripEvaluation", "MultiTripProblem", "MultiTripSolution", "Trip",
-           "evaluate", "servable_customers", "solve"]
+           "evaluate", "only_customers", "servable_customers", "solve"]
 
 HEURISTIC_PAIR_SHARE = 0.1
 """Share of the heuristic's time limit spent enumerating one- and two-customer trips for recombination."""
@@ -124,7 +128,9 @@ def solve(problem: MultiTripProblem, method: str = "heuristic", time_limit_s: fl
     trips = [replace(t, drone=drone_ids[t.drone]) for t in trips]
     solution = MultiTripSolution(tuple(sorted(trips, key=lambda t: (t.drone, t.start_s))), tuple(unserved))
     evaluation = evaluate(original, solution)
-    if not evaluation.feasible:
+    if unserved:              # no trip can serve them: the plan serves the others, the problem is infeasible
+        status = "infeasible"
+    elif not evaluation.feasible:
         status = "unknown"
     statistics = Statistics(iterations=iterations, time_to_best_s=trace[-1][0] if trace else runtime,
                             objective_trace=tuple((t, k[1]) for t, k in trace), evaluations=evaluations)

@@ -5,8 +5,10 @@ cruise, descent per leg with the payload then on board; ground or hover
 service at each customer) and checked with the class's energy model and
 battery.  Then capacity, parcel count, time windows (early arrivals wait on
 the ground), the horizon, the order and turnaround of every drone's trips,
-and that every customer is served exactly once or declared unserved only
-when no drone class can serve it alone.
+and that every customer is served exactly once.  A plan may declare
+customers unserved; the plan is then infeasible, and the violation says
+whether a drone class could have served the customer on a trip of its own
+(if none can, neither can any trip, and the problem itself is infeasible).
 """
 
 from __future__ import annotations
@@ -134,14 +136,7 @@ def evaluate(problem: MultiTripProblem, solution: MultiTripSolution, elsewhere: 
         if not count and c not in unserved:
             v.append(f"customer {problem.node_ids[c]} is not served")
         if not count and c in unserved:
-            for k, cls in enumerate(problem.fleet):
-                if problem.parcel_kg[c] <= cls.capacity_kg + 1e-12 and trip_energy(problem, k, (int(c),))[1]:
-                    probe = _walk(problem, k, Trip(-1, (int(c),), 0.0), [])
-                    late = problem.ready_s[c] > problem.due_s[c] or probe > problem.horizon_s + TOL_S
-                    if not late and max(cls.time_s[0, c], problem.ready_s[c]) <= problem.due_s[c] + TOL_S:
-                        v.append(f"customer {problem.node_ids[c]} is declared unserved but class "
-                                 f"{cls.name!r} can serve it on a round trip")
-                        break
+            v.append(_unserved(problem, int(c)))
     makespan = max((r.end_s for r in reports), default=0.0)
     energies = [r.energy_j for r in reports]
     return MultiTripEvaluation(feasible=not v, violations=tuple(v), makespan_s=float(makespan),
@@ -151,3 +146,15 @@ def evaluate(problem: MultiTripProblem, solution: MultiTripSolution, elsewhere: 
                                unserved=tuple(sorted(unserved)),
                                travel_s=float(sum(r.travel_s for r in reports)),
                                energy_cost=float(sum(r.energy_cost for r in reports)))
+
+
+def _unserved(problem: MultiTripProblem, c: int) -> str:
+    """The violation of a customer a plan declares unserved: which class could serve it alone, or none."""
+    for k, cls in enumerate(problem.fleet):
+        if problem.parcel_kg[c] <= cls.capacity_kg + 1e-12 and trip_energy(problem, k, (c,))[1]:
+            probe = _walk(problem, k, Trip(-1, (c,), 0.0), [])
+            late = problem.ready_s[c] > problem.due_s[c] or probe > problem.horizon_s + TOL_S
+            if not late and max(cls.time_s[0, c], problem.ready_s[c]) <= problem.due_s[c] + TOL_S:
+                return f"customer {problem.node_ids[c]} is declared unserved but class {cls.name!r} can serve it on a round trip"
+    return (f"customer {problem.node_ids[c]} is not served: no drone class can serve it, even alone "
+            f"(parcel {problem.parcel_kg[c]:.3f} kg)")

@@ -12,6 +12,7 @@ Times are in s, masses in kg, distances in m, energies in J.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -253,3 +254,25 @@ class MultiTripProblem:
     def has_time_windows(self) -> bool:
         """Whether any customer has a window narrower than [0, ∞)."""
         return bool(np.any(self.ready_s[1:] > 0) or np.any(np.isfinite(self.due_s[1:])))
+
+
+def only_customers(problem: MultiTripProblem, customers) -> MultiTripProblem:
+    """The problem restricted to the depot and ``customers`` (indices 1..n, kept in increasing order).
+
+    Node labels stay those of the source (``node_ids``), so plans of the
+    restricted problem name the same customers.  Used to study the
+    customers a fleet can serve when others are beyond every drone
+    (``servable_customers``): the full problem is then infeasible.
+    """
+    keep = np.asarray([0, *sorted({int(c) for c in customers})], dtype=int)
+    if keep.size < 2 or keep[1] < 1 or keep[-1] > problem.n_customers:
+        raise SpecError("customers", f"must name at least one customer in 1..{problem.n_customers}")
+    grid = np.ix_(keep, keep)
+    fleet = tuple(dataclasses.replace(cls, takeoff_s=cls.takeoff_s[grid], cruise_s=cls.cruise_s[grid],
+                                      landing_s=cls.landing_s[grid], distance_m=cls.distance_m[grid])
+                  for cls in problem.fleet)
+    return dataclasses.replace(
+        problem, parcel_kg=problem.parcel_kg[keep], service_s=problem.service_s[keep], fleet=fleet,
+        ready_s=problem.ready_s[keep], due_s=problem.due_s[keep],
+        coordinates=None if problem.coordinates is None else problem.coordinates[keep],
+        node_ids=tuple(problem.node_ids[k] for k in keep), info=dict(problem.info))

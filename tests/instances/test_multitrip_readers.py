@@ -130,7 +130,10 @@ def test_mfstsp_drone_only():
     assert cls.landing_s[0, 1] == pytest.approx(6.391247, abs=1e-6)
     result = solve(problem, method="exact", time_limit_s=10)
     assert 3 in result.solution.unserved          # 12 lb > 5 lb
-    assert result.evaluation.feasible
+    assert result.status == "infeasible"
+    assert [v for v in result.evaluation.violations if "not served" in v] == [
+        f"customer {problem.node_ids[c]} is not served: no drone class can serve it, even alone "
+        f"(parcel {problem.parcel_kg[c]:.3f} kg)" for c in result.solution.unserved]
 
 
 def test_cli_run(tmp_path, capsys):

@@ -9,7 +9,7 @@ import math
 import numpy as np
 import pytest
 
-from truckdrone.routing.multitrip import solve
+from truckdrone.routing.multitrip import only_customers, servable_customers, solve
 from truckdrone.routing.multitrip.evaluate import trip_energy
 from truckdrone.routing.multitrip.generate import generate
 
@@ -95,7 +95,7 @@ def test_heuristic_solutions_pass_the_evaluator(energy):
     assert result.solution is not None
     assert result.evaluation.feasible, result.evaluation.violations
     served = sorted(c for t in result.solution.trips for c in t.customers)
-    assert served == sorted(set(range(1, 15)) - set(result.solution.unserved))
+    assert served == list(range(1, 15)) and not result.solution.unserved
 
 
 def test_time_windows_exact_and_heuristic_agree_with_the_bound():
@@ -136,7 +136,18 @@ def test_unservable_customers_are_reported():
     assert heavy
     result = solve(problem, method="exact", time_limit_s=10)
     assert set(result.solution.unserved) == heavy
-    assert result.evaluation.feasible
+    assert result.status == "infeasible" and not result.evaluation.feasible
+    assert sorted(v for v in result.evaluation.violations) == sorted(
+        f"customer {c} is not served: no drone class can serve it, even alone (parcel {problem.parcel_kg[c]:.3f} kg)"
+        for c in heavy)
+    servable, unservable = servable_customers(problem)
+    assert set(unservable) == heavy
+    rest = only_customers(problem, servable)
+    assert rest.node_ids[1:] == tuple(servable) and rest.n_customers == len(servable)
+    part = solve(rest, method="exact", time_limit_s=10)
+    assert part.status == "optimal" and part.evaluation.feasible
+    assert sorted(rest.node_ids[c] for t in part.solution.trips for c in t.customers) == servable
+    assert part.objective_s == pytest.approx(result.objective_s, rel=1e-9)
 
 
 def test_evaluator_flags_broken_solutions():
