@@ -1,6 +1,7 @@
 """Speed and accuracy of the SoC-aware battery, and the Baek et al. (2018) reproduction by pack variant.
 
-Run ``python -m truckdrone.benchmarks.battery_speed [--quick]``.  Prints, in order:
+Run ``truckdrone benchmark battery-speed [--quick]``.  Writes ``battery_speed.md`` (and prints on stderr),
+in order:
 
 1. calls/s of the fast integrator (one task profile per call, and batched),
    of the dt = 1 s reference, and of the table look-up;
@@ -15,16 +16,21 @@ Run ``python -m truckdrone.benchmarks.battery_speed [--quick]``.  Prints, in ord
 
 from __future__ import annotations
 
-import argparse
+import contextlib
+import io
+import sys
 import time
+from pathlib import Path
 
 import numpy as np
 
+from truckdrone.benchmarks.cli import benchmark_main
 from truckdrone.energy import get_model, preset
 from truckdrone.energy.lipo import LipoBattery, baek2018_pack
 from truckdrone.energy.specs import Battery
 from truckdrone.energy.task_table import PAPER_SPEEDS_M_S, SocTable, task_profile
 from truckdrone.energy.tasks import TaskPlanner, heaviest_longest_first
+from truckdrone.instances.atomic import write_text_atomic
 from truckdrone.instances.tasks_csv import EXAMPLES, read_tasks_csv
 
 
@@ -142,17 +148,42 @@ def reproduction_report(model, ideal) -> None:
         print("| " + " | ".join(row) + " |")
 
 
-def main(argv=None) -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--quick", action="store_true", help="fewer random profiles, skip the variant table")
-    args = parser.parse_args(argv)
+class _Tee(io.TextIOBase):
+    """Text written to the report and echoed on stderr as progress."""
+
+    def __init__(self) -> None:
+        self.parts: list[str] = []
+
+    def write(self, text: str) -> int:
+        self.parts.append(text)
+        sys.stderr.write(text)
+        return len(text)
+
+
+def run(out_dir="benchmarks/out/battery-speed", quick: bool = False, workers: int = 1, executor: str = "local",
+        scheduler: str | None = None) -> dict:
+    """Measure and write ``battery_speed.md`` into ``out_dir``; returns the summary.
+
+    One process whatever ``workers``, ``executor`` and ``scheduler`` say:
+    the figures are rates of this process.
+    """
     p = preset("ar-drone-2")
     model = get_model("baek", p.drone, p.environment)
-    speed_report(model, args.quick)
-    table_report(model)
-    if not args.quick:
-        reproduction_report(model, p.battery)
+    tee = _Tee()
+    with contextlib.redirect_stdout(tee):
+        speed_report(model, quick)
+        table_report(model)
+        if not quick:
+            reproduction_report(model, p.battery)
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    write_text_atomic(out / "battery_speed.md", "# Battery: speed and accuracy\n\n" + "".join(tee.parts))
+    return {"report": str(out / "battery_speed.md"), "quick": quick}
+
+
+def main(argv=None) -> int:
+    return benchmark_main(run, __doc__.splitlines()[0], "benchmarks/out/battery-speed", argv)
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

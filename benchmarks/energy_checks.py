@@ -8,23 +8,25 @@ of take-off, cruise and landing, twelve segments.  The batch of sorties is one
 ``model.is_feasible(profile, battery)`` and ``model.max_duration_s(profile,
 battery)`` on it, directly and through :class:`energy.cache.CachedModel`.
 
-Run ``python -m truckdrone.benchmarks.energy_checks [--quick]``; it prints checks per
-CPU-second (numpy uses one core here).  :func:`run` returns the figures.
+Run ``truckdrone benchmark energy-checks [--quick] [--out DIR]``: checks per CPU-second
+(numpy uses one core here) in ``energy_checks.csv`` and ``energy_checks.md``;
+:func:`measure` returns the figures.
 """
 
 from __future__ import annotations
 
-import argparse
-import json
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
+import pandas as pd
 
-from truckdrone.benchmarks.data import add_data_argument
+from truckdrone.benchmarks.cli import benchmark_main
 from truckdrone.energy import get_model, preset
 from truckdrone.energy.cache import CachedModel
 from truckdrone.energy.profile import FlightProfile, SegmentKind
+from truckdrone.instances.atomic import open_output, write_text_atomic
 
 CASES = (("r3", "zhang-small", 3_000.0), ("mfstsp-nonlinear", "matternet-m2", 6_000.0))
 """(model, drone preset, side of the square service area [m]) of each case."""
@@ -90,7 +92,7 @@ def _rate(fn, n: int, repeats: int) -> float:
     return n / max(best, 1e-9)
 
 
-def run(quick: bool = False) -> dict:
+def measure(quick: bool = False) -> dict:
     """Time feasibility checks for every case of :data:`CASES`.
 
     Returns
@@ -128,24 +130,39 @@ def run(quick: bool = False) -> dict:
     return {"n_sorties": n, "segments_per_sortie": int(batch.kind.shape[-1]), "cases": cases}
 
 
-def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(prog=f"python -m {__spec__.name}", description=__doc__.splitlines()[0])
-    parser.add_argument("--quick", action="store_true", help="100 000 sorties instead of 1 000 000")
-    parser.add_argument("--json", action="store_true", help="print the figures as JSON")
-    add_data_argument(parser)
-    args = parser.parse_args(argv)
-    result = run(args.quick)
-    if args.json:
-        print(json.dumps(result, indent=2))
-        return 0
-    print(f"{result['n_sorties']:,} sorties i->j1->j2->k, {result['segments_per_sortie']} segments each, one core")
+def run(out_dir="benchmarks/out/energy-checks", quick: bool = False, workers: int = 1, executor: str = "local",
+        scheduler: str | None = None) -> dict:
+    """Measure (:func:`measure`), write ``energy_checks.csv`` and ``energy_checks.md``; returns the summary.
+
+    One process whatever ``workers``, ``executor`` and ``scheduler`` say:
+    the figures are rates of one core.
+    """
+    result = measure(quick)
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    frame = pd.DataFrame(result["cases"])
+    with open_output(out / "energy_checks.csv", newline="") as fh:
+        frame.to_csv(fh, index=False)
+    lines = ["# Sortie feasibility checks per CPU-second",
+             "",
+             f"{result['n_sorties']:,} sorties i → j1 → j2 → k, {result['segments_per_sortie']} segments each, one core.",
+             "",
+             "| model | drone | feasible | direct checks/s | cached checks/s | cached max_duration/s | states | max abs dP [W] | same answers |",
+             "|---|---|---|---|---|---|---|---|---|"]
     for c in result["cases"]:
-        print(f"{c['model']:>17} on {c['drone']:<13} feasible {c['feasible_share']:.0%}  "
-              f"direct {c['direct_checks_per_s']:>12,.0f} checks/s  "
-              f"cached {c['cached_checks_per_s']:>12,.0f} checks/s  "
-              f"max_duration {c['cached_max_duration_per_s']:>12,.0f}/s  ({c['distinct_states']} states, "
-              f"|dP| <= {c['max_abs_diff_w']:.1e} W, same answers: {c['same_answers']})")
-    return 0
+        lines.append(f"| {c['model']} | {c['drone']} | {c['feasible_share']:.0%} | {c['direct_checks_per_s']:,.0f} | "
+                     f"{c['cached_checks_per_s']:,.0f} | {c['cached_max_duration_per_s']:,.0f} | {c['distinct_states']} | "
+                     f"{c['max_abs_diff_w']:.1e} | {c['same_answers']} |")
+    write_text_atomic(out / "energy_checks.md", "\n".join(lines) + "\n")
+    summary = {"csv": str(out / "energy_checks.csv"), "report": str(out / "energy_checks.md"),
+               "n_sorties": result["n_sorties"]}
+    for c in result["cases"]:
+        summary[f"{c['model']}_cached_checks_per_s"] = round(c["cached_checks_per_s"])
+    return summary
+
+
+def main(argv=None) -> int:
+    return benchmark_main(run, __doc__.splitlines()[0], "benchmarks/out/energy-checks", argv)
 
 
 if __name__ == "__main__":

@@ -23,24 +23,27 @@ dynamic programme has them) and whether its truck reaches a node twice (a
 walk, which a truckdrone route cannot be: ``docs/rules.md`` §"The TSP with drone (Agatz et al.)").
 
 The data folder (``--data DIR`` or ``TRUCKDRONE_DATA``, :mod:`benchmarks.data`)
-holds ``agatz_tspd/``.  Writes ``tspd_exact.csv`` (resumable: instances
-already in it are not run again) and ``tspd_exact.md`` into ``--out``.
+holds ``agatz_tspd/``.  Writes ``tspd_exact.csv`` (through the sweep runner:
+resumable, every plan re-checked by the evaluator) and ``tspd_exact.md``
+into ``--out``; ``--quick`` runs the instances of up to
+:data:`QUICK_MAX_NODES` nodes.
 
-    python -m truckdrone.benchmarks.tspd_exact --data DIR --time-limit 60 --out benchmarks/out/tspd
+    truckdrone benchmark tspd-exact --data DIR --time-limit 60 --out benchmarks/out/tspd-exact
 """
 
 from __future__ import annotations
 
-import argparse
-import csv
 import re
 import sys
 from pathlib import Path
 
-from truckdrone.benchmarks.data import add_data_argument, require
-from truckdrone.energy.errors import InputError
+import pandas as pd
+
+from truckdrone.benchmarks.cli import benchmark_main
+from truckdrone.benchmarks.data import require
+from truckdrone.benchmarks.sweep import run_sweep
 from truckdrone.instances import agatz
-from truckdrone.instances.atomic import open_output, write_text_atomic
+from truckdrone.instances.atomic import write_text_atomic
 from truckdrone.routing.evaluate import evaluate
 from truckdrone.routing.fstsp.exact import solve_exact
 
@@ -115,48 +118,69 @@ def summary(rows: list[dict]) -> str:
     return "\n".join(lines) + "\n"
 
 
+QUICK_MAX_NODES = 7
+"""``--quick``: the instances of up to this many nodes (every set and α: 270 of them, seconds in all)."""
+
+
+def case_table(root: Path, max_nodes: int, time_limit_s: float) -> pd.DataFrame:
+    """One case per instance of :func:`cases` with at most ``max_nodes`` nodes."""
+    rows = [{"case_id": path.stem, "path": str(path), "time_limit_s": float(time_limit_s)}
+            for path in cases(root) if int(_NAME.match(path.stem).group("n")) <= max_nodes]
+    return pd.DataFrame(rows, columns=["case_id", "path", "time_limit_s"])
+
+
+def task(params: dict) -> list[dict]:
+    """Solve one case (:func:`run_case`)."""
+    return [run_case(Path(params["path"]), float(params["time_limit_s"]))]
+
+
+def validate(params: dict, rows: list[dict]) -> None:
+    """The plan passed the independent evaluator."""
+    if not all(str(r["feasible"]) == "True" for r in rows):
+        raise AssertionError(f"{params['case_id']}: the evaluator rejected the plan")
+
+
+def run(out_dir="benchmarks/out/tspd-exact", quick: bool = False, workers: int = 1, executor: str = "local",
+        scheduler: str | None = None, data=None, time_limit_s: float = 60.0, max_nodes: int | None = None) -> dict:
+    """Run the study; returns the summary.
+
+    Parameters
+    ----------
+    data : path, optional
+        The folder holding ``agatz_tspd/`` (default ``$TRUCKDRONE_DATA``).
+    time_limit_s : float
+        Per instance [s].
+    max_nodes : int, optional
+        Largest instance [nodes] (default 17; quick :data:`QUICK_MAX_NODES`).
+    """
+    root = require("agatz_tspd", data, quick)
+    limit = max_nodes if max_nodes is not None else (QUICK_MAX_NODES if quick else 17)
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    results = run_sweep(case_table(root, limit, time_limit_s), task, out / "tspd_exact.csv", validate=validate,
+                        workers=workers, executor=executor, scheduler=scheduler, desc="tspd-exact")
+    rows = [{**r, "rel_diff": None if pd.isna(r["rel_diff"]) else float(r["rel_diff"])}
+            for r in results.to_dict("records")]
+    write_text_atomic(out / "tspd_exact.md", summary(rows))
+    return {"csv": str(out / "tspd_exact.csv"), "report": str(out / "tspd_exact.md"), "cases": len(rows),
+            "proven": sum(r["status"] == "optimal" for r in rows),
+            "equal_to_published": sum(r["rel_diff"] is not None and abs(r["rel_diff"]) <= MATCH_REL for r in rows)}
+
+
+def _extend(parser) -> None:
+    parser.add_argument("--time-limit", type=float, default=60.0, help="seconds per instance (default 60)")
+    parser.add_argument("--max-nodes", type=int, default=None,
+                        help=f"largest instance in nodes (default 17; quick {QUICK_MAX_NODES})")
+
+
+def _extra(args) -> dict:
+    return {"data": args.data, "time_limit_s": args.time_limit, "max_nodes": args.max_nodes}
+
+
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m truckdrone.benchmarks.tspd_exact", description=__doc__.split("\n")[0])
-    add_data_argument(parser)
-    parser.add_argument("--time-limit", type=float, default=60.0, help="per instance [s]")
-    parser.add_argument("--out", type=Path, default=Path("benchmarks/out/tspd"))
-    parser.add_argument("--max-nodes", type=int, default=17)
-    args = parser.parse_args(argv)
-    try:
-        root = require("agatz_tspd", args.data)
-    except InputError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
-    args.out.mkdir(parents=True, exist_ok=True)
-    csv_path = args.out / "tspd_exact.csv"
-    done = {}
-    if csv_path.is_file():
-        with open(csv_path, newline="") as fh:
-            for row in csv.DictReader(fh):
-                done[row["instance"]] = row
-    rows = []
-    for path in cases(root):
-        if int(_NAME.match(path.stem).group("n")) > args.max_nodes:
-            continue
-        if path.stem in done:
-            r = done[path.stem]
-            rows.append({**r, "nodes": int(r["nodes"]), "runtime_s": float(r["runtime_s"]),
-                         "rel_diff": float(r["rel_diff"]) if r["rel_diff"] not in ("", "None") else None})
-            continue
-        row = run_case(path, args.time_limit)
-        rows.append(row)
-        new = not csv_path.is_file()
-        with open_output(csv_path, newline="", append=True) as fh:
-            writer = csv.DictWriter(fh, fieldnames=list(row))
-            if new:
-                writer.writeheader()
-            writer.writerow(row)
-        print(f"{row['instance']}: {row['status']} {row['objective_s']:.6f} s (published {row['published_s']}) "
-              f"in {row['runtime_s']:.2f} s", file=sys.stderr)
-    write_text_atomic(args.out / "tspd_exact.md", summary(rows))
-    print(summary(rows))
-    return 0
+    return benchmark_main(run, "The exact solver on Agatz et al.'s TSP-D instances against their published optima",
+                          "benchmarks/out/tspd-exact", argv, _extend, _extra)
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    sys.exit(main())

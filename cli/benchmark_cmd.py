@@ -28,10 +28,12 @@ BENCHMARKS = {
     "sustainability": "truckdrone.benchmarks.sustainability",
     "energy-checks": "truckdrone.benchmarks.energy_checks",
     "tspd-agatz": "truckdrone.benchmarks.tspd_agatz",
+    "tspd-exact": "truckdrone.benchmarks.tspd_exact",
     "report-render": "truckdrone.benchmarks.report_render",
     "mfstsp-vds": "truckdrone.benchmarks.mfstsp_vds",
     "speed-models": "truckdrone.benchmarks.speed_models",
     "random-plans": "truckdrone.benchmarks.random_plans",
+    "battery-speed": "truckdrone.benchmarks.battery_speed",
 }
 """Benchmark name → module."""
 

@@ -132,10 +132,12 @@ QUICK = {
     "mfstsp-vds": ["--time-limit", "0.2", "--workers", "1", "--policies", "variable"],
     "speed-models": ["--models", "mfstsp-nonlinear,rh"],
     "random-plans": ["--workers", "1"],
+    "tspd-exact": ["--time-limit", "10"],
+    "battery-speed": [],
 }
 """Options of the --quick runs below: short searches (the sample, not the limits, is under test)."""
 SLOW = ("exact", "multitrip")
-NO_PEER_DATA = ("energy-atlas", "sustainability", "energy-checks", "report-render", "random-plans")
+NO_PEER_DATA = ("energy-atlas", "sustainability", "energy-checks", "report-render", "random-plans", "battery-speed")
 """Benchmarks that read no peer data: they take --data like the others and ignore it."""
 
 
@@ -150,7 +152,7 @@ def test_quick_runs_with_an_empty_data_folder(name, empty_data, tmp_path, capsys
         # The exact solver takes about 3 s to find any plan of Set_A1_Cust_20_1, more than the short limit
         # here, and a case without a plan fails the benchmark's validation: keep the 10-customer file only.
         monkeypatch.setattr(multitrip, "CHENG", multitrip.CHENG[:1])
-    args = [name, "--quick", *QUICK[name]] + ([] if name == "energy-checks" else ["--out", str(out)])
+    args = [name, "--quick", *QUICK[name], "--out", str(out)]
     if name in NO_PEER_DATA:
         args += ["--data", str(empty_data)]
     assert _benchmark(args) == 0
@@ -164,6 +166,12 @@ def test_quick_runs_with_an_empty_data_folder(name, empty_data, tmp_path, capsys
                                                                          "20170606T123216270309"}
     if name == "exact":
         assert set(pd.read_csv(out / "exact.csv")["family"]) == {"mfstsp", "murray-chu"}
+    if name == "tspd-exact":
+        runs = pd.read_csv(out / "tspd_exact.csv")
+        assert sorted(runs["case_id"]) == ["uniform-1-n5", "uniform-2-n5", "uniform-22-n7"]
+        assert (runs["status"] == "optimal").all()
+        # the published optimum of uniform-22-n7 revisits node 6, a walk our tours are not
+        assert list(runs.sort_values("case_id")["rel_diff"] <= 1e-6) == [True, True, False]
     if name == "multitrip":
         assert {"cheng", "mfstsp"} <= set(pd.read_csv(out / "multitrip.csv")["source"])
     if name in ("mfstsp-archive", "model-routes", "exact", "multitrip"):
