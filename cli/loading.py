@@ -6,7 +6,7 @@ from pathlib import Path
 
 from truckdrone import instances
 from truckdrone.energy.errors import InputError
-from truckdrone.routing.problem import SPEED_POLICIES
+from truckdrone.routing.problem import MAX_DRONES, SPEED_POLICIES
 
 FORMATS = ("auto", *instances.PROBLEM_FORMATS)
 MULTITRIP_FORMATS = ("multitrip-json", "cheng", "mfstsp-multitrip")
@@ -47,8 +47,9 @@ def load_problem(path, fmt: str = "auto", vehicles=None, drones=None, energy=Non
 def _read(path, fmt, vehicles, drones, energy, endurance_min, rules, drones_only):
     if fmt not in FORMATS:
         raise InputError(f"--format: unknown format {fmt!r}; use one of {', '.join(FORMATS)}")
-    if drones is not None and drones < 1:
-        raise InputError(f"--drones must be at least 1, got {drones}")
+    if drones is not None and not 1 <= drones <= MAX_DRONES:
+        raise InputError(f"--drones must be 1..{MAX_DRONES}, got {drones} (a plan flies at most one drone per "
+                         f"customer, the others stay idle)")
     fmt = instances.detect_format(path) if fmt == "auto" else fmt
     if drones_only and fmt == "mfstsp":
         fmt = "mfstsp-multitrip"

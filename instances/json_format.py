@@ -25,7 +25,7 @@ from truckdrone.instances.jsoncheck import Checker, load_json
 from truckdrone.routing.legs import with_end_depot
 from truckdrone.instances.model_spec import make_model, model_parameters, model_spec
 from truckdrone.routing.legs import METRICS, distance_m, drone_legs, latlon_error, truck_times_s
-from truckdrone.routing.problem import SPEED_POLICIES, DroneType, Problem, Rules, Speeds, Uav
+from truckdrone.routing.problem import MAX_DRONES, SPEED_POLICIES, DroneType, Problem, Rules, Speeds, Uav
 
 __all__ = ["PROBLEM_FORMAT", "VERSION", "make_model", "model_spec", "override_fleet", "problem_from_dict",
            "problem_to_dict", "read_problem", "write_problem",
@@ -71,8 +71,8 @@ def override_fleet(problem: Problem, energy: str | None = None, n_drones: int | 
                 types[id(t)] = _retype(t, make_model(energy, m.drone, m.environment, energy_params))
             uavs[k] = Uav(u.id, types[id(t)])
     if n_drones is not None:
-        if not (isinstance(n_drones, int) and n_drones >= 1):
-            raise InputError(f"number of drones must be a positive integer, got {n_drones!r}")
+        if not (isinstance(n_drones, int) and 1 <= n_drones <= MAX_DRONES):
+            raise InputError(f"number of drones must be an integer in 1..{MAX_DRONES}, got {n_drones!r}")
         last = uavs[-1]
         extra = [Uav(max(u.id for u in uavs) + k, last.type) for k in range(1, n_drones - len(uavs) + 1)]
         uavs = (uavs + extra)[:n_drones]

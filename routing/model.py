@@ -27,7 +27,8 @@ import numpy as np
 from truckdrone.energy import Battery, Drone, Environment, get_model, preset
 from truckdrone.energy.errors import InputError, SpecError
 from truckdrone.routing.legs import METRICS, distance_m, drone_legs, latlon_error, truck_times_s, with_end_depot
-from truckdrone.routing.problem import ENERGY_COST_PER_KWH, DroneMode, DroneType, Problem, Rules, Speeds, Uav
+from truckdrone.routing.problem import (ENERGY_COST_PER_KWH, MAX_DRONES, DroneMode, DroneType, Problem, Rules, Speeds,
+                                        Uav)
 from truckdrone.routing.result import Result
 from truckdrone.routing.solve import solve
 from truckdrone.routing.stop import StoppingCriterion
@@ -196,8 +197,9 @@ class Model:
             spec, env, batt = drone, environment or Environment(), battery
         else:
             raise InputError(f"add_drone_type: drone must be a preset name or a Drone, got {type(drone).__name__}")
-        if isinstance(count, bool) or not isinstance(count, int) or count < 1:
-            raise InputError(f"add_drone_type: count must be a positive integer, got {count!r}")
+        if isinstance(count, bool) or not isinstance(count, int) or not 1 <= count <= MAX_DRONES:
+            raise InputError(f"add_drone_type: count must be an integer in 1..{MAX_DRONES}, got {count!r} (a plan "
+                             f"flies at most one drone per customer, the others stay idle)")
         if mode not in ("carried", "based"):
             raise InputError(f"add_drone_type: mode must be 'carried' or 'based', got {mode!r}")
         times = {"capacity_kg": spec.max_payload_kg if capacity_kg is None else capacity_kg,

@@ -304,6 +304,10 @@ class DroneType:
         return self.takeoff_s + self.cruise_s + self.landing_s
 
 
+MAX_DRONES = 10_000
+"""Most drones of a problem (of one class in a multi-trip problem): plans fly at most one per customer."""
+
+
 @dataclass(frozen=True)
 class Uav:
     """One drone of the fleet: an id (as in the instance) and its type."""
@@ -403,6 +407,9 @@ class Problem:
             raise SpecError("truck_service_s", "must hold finite non-negative times")
         if self.truck_distance_m is not None and np.shape(self.truck_distance_m) != n:
             raise SpecError("truck_distance_m", f"must have the shape of truck_time_s {n}, got {np.shape(self.truck_distance_m)}")
+        if len(self.uavs) > MAX_DRONES:
+            raise SpecError("uavs", f"{len(self.uavs)} drones; at most {MAX_DRONES} (a plan flies at most one drone "
+                            f"per customer of each type, the others stay idle)")
         ids = [u.id for u in self.uavs]
         if len(set(ids)) != len(ids):
             raise SpecError("uavs", f"drone ids must be unique, got {ids}")

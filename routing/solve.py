@@ -75,10 +75,35 @@ def solve(problem: Problem, stop: StoppingCriterion | None = None, method: str =
     needs_clock = method == "exact" or not problem.has_truck
     if needs_clock and not math.isfinite(clock):
         raise InputError(f"stop: method {method} on this problem needs a time limit, e.g. MaxRuntime(30)")
-    result = _dispatch(problem, stop, method, seed, initial, progress, clock)
+    active = without_idle_drones(problem)
+    result = _dispatch(active, stop, method, seed, initial, progress, clock)
     if any(u.type.speeds is not None for u in problem.carried):
-        result = _name_speeds(problem, result)
+        result = _name_speeds(active, result)
+    if active is not problem and result.solution is not None:   # the plan judged on the whole fleet
+        ev = evaluate(problem, result.solution)
+        status = result.status if ev.feasible else "infeasible"
+        result = replace(result, evaluation=ev, status=status, objective_s=ev.makespan_s)
     return result
+
+
+def without_idle_drones(problem: Problem) -> Problem:
+    """``problem`` with at most one carried drone per customer of each type (the first ones by id).
+
+    Every sortie serves at least one customer, so drones beyond the number of
+    customers stay idle in every plan; the search's work grows with the
+    fleet (``--drones 100000`` on 100 customers ran 43 s at a 5-s limit).
+    Based drones are capped the same way by the multi-trip solvers.
+    """
+    cap = max(problem.n_customers, 1)
+    counts: dict[int, int] = {}
+    keep = []
+    for u in problem.uavs:
+        if u.type.mode == "carried":
+            counts[id(u.type)] = counts.get(id(u.type), 0) + 1
+            if counts[id(u.type)] > cap:
+                continue
+        keep.append(u)
+    return problem if len(keep) == len(problem.uavs) else problem.with_uavs(keep)
 
 
 def _dispatch(problem, stop, method, seed, initial, progress, clock) -> Result:

@@ -140,6 +140,7 @@ def corpus() -> list[tuple[str, dict[str, bytes], list[str]]]:
     small = (EXAMPLES / "small-8.json").read_bytes()
     for option, value in [("--time-limit", "0"), ("--time-limit", "-3"), ("--time-limit", "nan"), ("--time-limit", "inf"),
                           ("--time-limit", "abc"), ("--drones", "0"), ("--drones", "-1"), ("--drones", "two"),
+                          ("--drones", "100000"), ("--drones", "1000000000"),
                           ("--iterations", "0"), ("--iterations", "1.5"), ("--seed", "x"), ("--energy", "warp-drive"),
                           ("--speeds", "ludicrous"), ("--format", "xml"), ("--method", "magic"),
                           ("--objective", "happiness"), ("--max-memory", "0"), ("--max-memory", "-1"),

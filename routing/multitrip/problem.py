@@ -23,7 +23,8 @@ from truckdrone.energy.battery import BatteryModel
 from truckdrone.energy.errors import SpecError
 from truckdrone.energy.models.base import EnergyModel
 from truckdrone.energy.specs import Drone
-from truckdrone.routing.problem import ENERGY_COST_PER_KWH, ServiceMode, energy_price, node_labels, objective_names
+from truckdrone.routing.problem import (ENERGY_COST_PER_KWH, MAX_DRONES, ServiceMode, energy_price, node_labels,
+                                        objective_names)
 
 
 CACHED_MODELS = ("r2", "r3")
@@ -132,10 +133,6 @@ class DroneClass:
             from truckdrone.energy.cache import CachedModel
             return CachedModel(self.model)
         return self.model
-
-
-MAX_DRONES = 10_000
-"""Most drones one class may have: a plan flies at most one per customer, so more only cost memory."""
 
 
 @dataclass(frozen=True, eq=False)

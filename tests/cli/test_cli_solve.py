@@ -79,7 +79,8 @@ def test_solve_multitrip_cheng(capsys):
 @pytest.mark.parametrize("argv, needle", [
     (["--energy", "nope"], "unknown energy model 'nope'"),
     (["--time-limit", "-1"], "--time-limit must be positive"),
-    (["--drones", "0"], "--drones must be at least 1"),
+    (["--drones", "0"], "--drones must be 1..10000, got 0"),
+    (["--drones", "100000"], "--drones must be 1..10000, got 100000"),
     (["--problem", "fstsp", "--drones", "2"], "--problem fstsp has one drone"),
     (["--bound", "0", "--time-limit", "1"], "--bound must be a positive time limit"),
 ])

@@ -63,7 +63,8 @@ def test_time_windows_and_based_drones():
     (lambda m: m.add_customer(1, 2, parcel_kg=-1), "customer 1 parcel_kg: expected a non-negative number"),
     (lambda m: m.add_truck(), "give speed_m_s or times_s"),
     (lambda m: m.add_truck(speed_m_s=0), "truck speed_m_s: expected a positive number"),
-    (lambda m: m.add_drone_type("matternet-m2", count=0), "count must be a positive integer"),
+    (lambda m: m.add_drone_type("matternet-m2", count=0), r"count must be an integer in 1\.\.10000"),
+    (lambda m: m.add_drone_type("matternet-m2", count=10**9), r"count must be an integer in 1\.\.10000, got 1000000000"),
     (lambda m: m.add_drone_type("matternet-m2", mode="towed"), "mode must be 'carried' or 'based'"),
     (lambda m: m.add_drone_type("no-such-drone"), "no-such-drone"),
     (lambda m: m.add_depot(1, 1), "has a depot already"),
@@ -88,3 +89,23 @@ def test_incomplete_models_are_refused():
     m.add_drone_type("matternet-m2")                 # carried, but no truck
     with pytest.raises(td.SpecError, match="carried drones need a truck"):
         m.data()
+
+
+def test_drones_beyond_one_per_customer_stay_idle():
+    """Each sortie serves a customer, so the search plans with at most one carried drone per customer
+    of each type; the plan is judged on the whole fleet."""
+    from truckdrone.routing.solve import without_idle_drones
+
+    m = td.Model()
+    m.add_depot(0, 0)
+    for x, y in [(900, 400), (-700, 300), (200, -800)]:
+        m.add_customer(x, y, parcel_kg=0.5)
+    m.add_truck(speed_m_s=10)
+    m.add_drone_type("matternet-m2", energy="mfstsp-nonlinear", count=50)
+    problem = m.data()
+    active = without_idle_drones(problem)
+    assert [u.id for u in active.carried] == [u.id for u in problem.carried][:3]
+    assert without_idle_drones(active) is active
+    result = td.solve(problem, stop=td.MaxIterations(50), seed=0)
+    assert result.evaluation.feasible and {s.drone for s in result.solution.sorties} <= {u.id for u in active.carried}
+    assert result.evaluation == td.evaluate(problem, result.solution)
