@@ -16,10 +16,12 @@ import argparse
 import importlib
 import os
 import sys
+import time
 
 import truckdrone
 from truckdrone.energy.errors import InputError
 from truckdrone.cli.output import emit
+from truckdrone.cli.started import process_started
 from truckdrone.instances.atomic import output_policy
 
 COMMAND_MODULES = [
@@ -127,7 +129,13 @@ def error_message(exc: BaseException, args: argparse.Namespace) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Entry point of the console script; returns the exit status."""
+    """Entry point of the console script; returns the exit status.
+
+    Run as the program (``argv`` None) the command began when the process
+    did, so that ``--time-limit`` covers loading the package
+    (:func:`cli.started.process_started`); called with ``argv``, when called.
+    """
+    began = process_started() if argv is None else time.perf_counter()
     try:
         parser = build_parser()  # imports every command: the longest wait before a command starts
     except KeyboardInterrupt:
@@ -137,6 +145,7 @@ def main(argv: list[str] | None = None) -> int:
         args = parser.parse_args(argv)
     except SystemExit as exc:  # argparse already printed its message
         return int(exc.code or 0) and 2
+    args.began = began
     try:
         with output_policy(inputs=run_inputs(args), no_clobber=getattr(args, "no_clobber", False)):
             result = args.func(args)

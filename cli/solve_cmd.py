@@ -102,8 +102,8 @@ def _num(x):
 def _limits(args, problem, started: float):
     """The stopping criterion of ``--time-limit`` and ``--iterations`` (whichever comes first).
 
-    The time limit counts from ``started`` (``time.perf_counter()`` when the command began), so that
-    reading the problem is inside it.
+    The time limit counts from ``started`` (``time.perf_counter()`` when the command began: see
+    :func:`cli.main.main`), so that loading the package and reading the problem are inside it.
     """
     if args.iterations is not None:
         if args.iterations < 1:
@@ -151,7 +151,7 @@ def cmd_solve(args):
 
 
 def _cmd_solve(args):
-    started = time.perf_counter()
+    started = args.began
     if args.time_limit is not None and not args.time_limit > 0:
         raise InputError(f"--time-limit must be positive, got {args.time_limit}")
     if args.bound is not None and not args.bound > 0:

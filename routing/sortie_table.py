@@ -13,8 +13,10 @@ import os
 import numpy as np
 
 from truckdrone.energy.errors import InputError
+from truckdrone.energy.models.base import EnergyModel
+from truckdrone.energy.specs import Battery
 from truckdrone.routing.problem import DroneType, Problem
-from truckdrone.routing.sorties import endurance_s, flight_time_s
+from truckdrone.routing.sorties import endurance_s, flight_time_s, leg_energy_j
 from truckdrone.routing.speeds import SortieSpeeds, policy_speeds
 
 _CHUNK = 200_000
@@ -80,22 +82,31 @@ class SortieTable:
         structural &= servable[None, :, None]
         structural[:, 0, :] = False
         structural[:, c1, :] = False
-        end = np.full((n, n, n), -np.inf)
-        flight = np.full((n, n, n), np.inf)
         jj, kk = np.meshgrid(np.arange(n), np.arange(n), indexing="ij")
-        if self._chosen:
+        if self._chosen:                              # only the structural sorties are priced
+            end = np.full((n, n, n), -np.inf)
+            flight = np.full((n, n, n), np.inf)
             i, j, k = np.nonzero(structural)
             for a in range(0, i.size, _CHUNK):
                 part = slice(a, a + _CHUNK)
                 end[i[part], j[part], k[part]], flight[i[part], j[part], k[part]] = self._windows(
                     [i[part], j[part], k[part]])
-        else:
-            for i in range(n - 1):
-                end[i], flight[i] = (x.reshape(n, n) for x in self._windows(
-                    [np.full(jj.size, i), jj.ravel(), kk.ravel()]))
+        else:                                         # every row is written (a full pass costs seconds at 500 nodes)
+            end = np.empty((n, n, n))
+            flight = np.empty((n, n, n))
+            end[n - 1], flight[n - 1] = -np.inf, np.inf   # the end depot launches nothing
+            if self._separable:
+                self._leg_windows(end, flight)
+            else:
+                for i in range(n - 1):
+                    end[i], flight[i] = (x.reshape(n, n) for x in self._windows(
+                        [np.full(jj.size, i), jj.ravel(), kk.ravel()]))
         self.end = end
         self.flight = flight
-        self.candidate = structural & self.energy_ok(self.end, self.flight, problem.rules.endurance_window)
+        window = problem.rules.endurance_window
+        for i in range(n):                            # row by row: no n³ temporaries
+            structural[i] &= self.energy_ok(end[i:i + 1], flight[i:i + 1], window)[0]
+        self.candidate = structural
         self.loop_end = np.full((n, n), -np.inf)
         self.loop_flight = np.full((n, n), np.inf)
         self.loop_candidate = np.zeros((n, n), dtype=bool)
@@ -112,6 +123,45 @@ class SortieTable:
     @property
     def _chosen(self) -> bool:
         return self.dtype.speeds is not None and self.dtype.speeds.policy in ("variable", "endurance")
+
+    @property
+    def _separable(self) -> bool:
+        """Whether End(i, j, k) follows from the energies of the two legs (:meth:`_leg_windows`).
+
+        So it does for tabulated leg times, a model whose power is a function
+        of each segment's state (the base class's ``segment_power_w``,
+        ``hover_power_w`` and ``max_duration_s``) and an energy-budget battery
+        (:class:`energy.specs.Battery`); a SoC-aware battery depends on the
+        order of the segments, a limit model has its own test.
+        """
+        base = EnergyModel
+        model = type(self.dtype.model)
+        return (self.dtype.speeds is None and type(self.dtype.battery) is Battery
+                and all(getattr(model, m) is getattr(base, m) for m in ("segment_power_w", "hover_power_w",
+                                                                          "max_duration_s", "profile_energy_j")))
+
+    def _leg_windows(self, end: np.ndarray, flight: np.ndarray) -> None:
+        """Fill ``end`` and ``flight`` from per-leg energies: 2 n² leg evaluations instead of n³ sorties.
+
+        A single-customer sortie i → j → k flies leg i → j with j's parcel and
+        leg j → k empty, and the service at j draws no power, so its energy is
+        E_out(i, j) + E_back(j, k); End is its flight time plus the time the
+        battery's remaining energy lets it hover empty (as
+        :meth:`energy.models.base.EnergyModel.max_duration_s` computes for the
+        whole profile; a test checks the two agree).
+        """
+        problem, dtype = self.problem, self.dtype
+        n = end.shape[0]
+        frm, to = (a.ravel() for a in np.meshgrid(np.arange(n), np.arange(n), indexing="ij"))
+        e_out = leg_energy_j(dtype, frm, to, problem.parcel_kg[to]).reshape(n, n)
+        e_back = leg_energy_j(dtype, frm, to, np.zeros(frm.size)).reshape(n, n)
+        legs = np.asarray(dtype.time_s, dtype=float)
+        hover = dtype.model.hover_power_w(0.0)
+        ones = np.ones(1)
+        for i in range(n - 1):
+            flight[i] = legs[i][:, None] + float(dtype.service_time_s) + legs
+            used = e_out[i][:, None] + e_back
+            end[i] = flight[i] + dtype.battery.reserve_time_s(used[..., None], ones, hover)
 
     def _windows(self, stops) -> tuple[np.ndarray, np.ndarray]:
         """End [s] and flight time [s] of the sorties ``stops`` = (i, j, k) under the type's speed policy."""

@@ -46,6 +46,14 @@ def _leg_arrays(dtype: DroneType, frm: np.ndarray, to: np.ndarray, payload: np.n
     return kind, duration, ground, vertical, load
 
 
+def leg_energy_j(dtype: DroneType, frm: np.ndarray, to: np.ndarray, payload: np.ndarray) -> np.ndarray:
+    """Energy of each leg frm → to (take-off, cruise at the tabulated speed, landing) with ``payload`` [kg] on board [J]."""
+    kind, duration, ground, vertical, load = _leg_arrays(dtype, frm, to, payload)
+    profile = FlightProfile(kind=np.ascontiguousarray(kind), duration_s=duration, ground_speed_m_s=ground,
+                            vertical_speed_m_s=vertical, payload_kg=load)
+    return dtype.model.profile_energy_j(profile)
+
+
 def leg_payloads(problem: Problem, stops: Sequence[np.ndarray]) -> np.ndarray:
     """Payload on board on each leg of sorties through ``stops`` [kg], shape (N, legs)."""
     stops = [np.atleast_1d(np.asarray(s, dtype=int)) for s in stops]

@@ -184,8 +184,9 @@ class _Run:
         self.v2 = np.where(moved, v2, self.v2)
         self.circ = circ_new                     # used only where still alive
         self.vmin = np.where(go, np.minimum(self.vmin, vt), np.where(stop, self.pack.cutoff_v, self.vmin))
-        self.charge += np.where(dt > 0, current, 0.0) * dt / 3600.0
-        self.energy += pb * dt / 3600.0
+        with np.errstate(invalid="ignore"):      # a step of no time draws nothing, even at infinite power
+            self.charge += np.where(dt > 0, current * dt, 0.0) / 3600.0
+            self.energy += np.where(dt > 0, pb * dt, 0.0) / 3600.0
         self.t += dt
         self.seg = np.where(stop, segment, self.seg)
         self.tcut = np.where(stop, self.t, self.tcut)

@@ -90,7 +90,7 @@ def reroute(data: Data, inserter: Inserter, plan: Plan, time_limit_s: float, sol
 
 def relaxed_plan(data: Data, inserter: Inserter, rng: random.Random, time_limit_s: float,
                  deterministic: bool = False, solution_limit: int = 100,
-                 out: Callable[[], bool] = _never) -> tuple[Plan, Timing]:
+                 out: Callable[[], bool] = _never) -> tuple[Plan, Timing] | None:
     """A tour through the truck stops of the truck-work relaxation (:mod:`routing.fstsp.bound`), the others inserted.
 
     The relaxation chooses the stops that minimise the truck's own work when
@@ -98,7 +98,8 @@ def relaxed_plan(data: Data, inserter: Inserter, rng: random.Random, time_limit_
     their best timed places (on the truck where no sortie fits), then each
     customer is moved once more (:func:`improve_each`).
     ``deterministic``: ``time_limit_s`` is CP-SAT's deterministic time, so
-    that the plan does not depend on the machine's speed.
+    that the plan does not depend on the machine's speed.  None when
+    ``out()`` before every customer is placed.
     """
     from truckdrone.routing.fstsp.bound import truck_work_bound
 
@@ -110,6 +111,8 @@ def relaxed_plan(data: Data, inserter: Inserter, rng: random.Random, time_limit_
     rest = [j for j in range(1, data.c1) if j not in on_truck]
     rng.shuffle(rest)
     for j in rest:
+        if out():
+            return None
         plan, timing = inserter.insert(plan, timing, j)
     return improve_each(data, inserter, plan, timing, out=out)
 

@@ -17,6 +17,8 @@ time with a new tour through the truck stops.
 
 from __future__ import annotations
 
+from typing import Callable
+
 import numpy as np
 
 from truckdrone.routing.fstsp.data import Data
@@ -113,13 +115,15 @@ def _moved(route: list, a: int, length: int, c: int) -> list:
     return rest[:at] + seg + rest[at:]
 
 
-def improve_route(data: Data, inserter: Inserter, plan: Plan, timing: Timing, max_tries: int = 60):
+def improve_route(data: Data, inserter: Inserter, plan: Plan, timing: Timing, max_tries: int = 60,
+                  out: Callable[[], bool] | None = None):
     """2-opt and or-opt on the truck tour, sorties kept; first improvement, repeated until no timed move helps.
 
-    At most ``max_tries`` moves (those shortening the tour most) are timed per round.
+    At most ``max_tries`` moves (those shortening the tour most) are timed per round; the rounds stop
+    once ``out()`` (a round costs 60 ms at 500 customers, and a tour far from 2-opt needs hundreds).
     """
     tau = data.tau
-    while True:
+    while out is None or not out():
         route = plan.route
         a, b, d2 = two_opt_deltas(tau, route)
         oa, ol, oc, do = or_opt_deltas(tau, route)
@@ -141,6 +145,7 @@ def improve_route(data: Data, inserter: Inserter, plan: Plan, timing: Timing, ma
                 break
         if not improved:
             return plan, timing
+    return plan, timing
 
 
 def retour(data: Data, inserter: Inserter, plan: Plan, time_limit_s: float = 2.0,

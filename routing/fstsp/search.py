@@ -148,12 +148,13 @@ def alns(data: Data, plan: Plan, timing: Timing, stop: StoppingCriterion, rng: r
         stage = (since_best // params.restart_after) % 3
         if kick and stage == 1:
             # a new OR-Tools tour through the best plan's truck customers, its drone customers re-inserted
-            partial, t = reroute(data, inserter, state.best, 5.0, 100, rng)
+            partial, t = reroute(data, inserter, state.best, _budget_s(stop, 5.0), 100, rng)
         elif kick and stage == 2:
             # the best plan's sorties reshaped, then customers switched between truck and drone with new tours
             partial, t = reshape_sorties(data, inserter, state.best, state.best_timing)
             chosen = rng.sample(range(1, data.c1), min(params.switches, n_cust))
-            partial, t = switch_and_retour(data, inserter, partial, t, chosen)
+            partial, t = switch_and_retour(data, inserter, partial, t, chosen,
+                                           time_limit_s=_budget_s(stop, 1.0, len(chosen)))
         else:
             if kick:
                 current, cur_t, q = state.best, state.best_timing, max(q_max, n_cust // 2)
@@ -168,7 +169,7 @@ def alns(data: Data, plan: Plan, timing: Timing, stop: StoppingCriterion, rng: r
         key = hash(partial.key())
         if t.makespan < state.best_timing.makespan - 1e-6:
             if params.polish_best:
-                partial, t = improve_route(data, inserter, partial, t)
+                partial, t = improve_route(data, inserter, partial, t, out=lambda: stop.remaining_s() <= 0.0)
             _new_best(state, partial, t, started, progress)
             current, cur_t = partial, t
             score = 3.0
@@ -185,3 +186,9 @@ def alns(data: Data, plan: Plan, timing: Timing, stop: StoppingCriterion, rng: r
         if not kick:
             weights[name] = (1 - params.reaction) * weights[name] + params.reaction * max(score, 0.05)
     return state
+
+
+def _budget_s(stop, most_s: float, parts: int = 1) -> float:
+    """OR-Tools time of each of ``parts`` calls: ``most_s``, within what the run has left (at least 0.05 s)."""
+    left = stop.remaining_s()
+    return most_s if not math.isfinite(left) else max(min(most_s, left / max(parts, 1)), 0.05)

@@ -51,11 +51,12 @@ def _two_starts(data: Data, inserter: Inserter, stop: StoppingCriterion, rng: ra
         return best
     second = Phase(stop, 0.5, 1.0)
     left = second.remaining_s()
-    if math.isfinite(left):
-        plan, timing = relaxed_plan(data, inserter, rng, min(params.relaxation_time_s, 0.5 * left),
-                                    out=_time_up(second))
-    else:
-        plan, timing = relaxed_plan(data, inserter, rng, params.relaxation_time_s, deterministic=True)
+    start = None
+    if not math.isfinite(left):
+        start = relaxed_plan(data, inserter, rng, params.relaxation_time_s, deterministic=True)
+    elif RELAXATION_S_PER_ARC * data.c1 ** 2 <= 0.5 * left:
+        start = relaxed_plan(data, inserter, rng, min(params.relaxation_time_s, 0.5 * left), out=_time_up(second))
+    plan, timing = start if start is not None else (best.best, best.best_timing)   # no time for it: search on
     state = alns(data, plan, timing, second, rng, inserter, params, started,
                  _better_than(progress, best.best_timing.makespan))
     best.iterations += state.iterations
@@ -63,6 +64,11 @@ def _two_starts(data: Data, inserter: Inserter, stop: StoppingCriterion, rng: ra
         best.best, best.best_timing, best.time_to_best_s = state.best, state.best_timing, state.time_to_best_s
         best.trace += [(t, v) for t, v in state.trace if v < best.trace[-1][1] - 1e-9]
     return best
+
+
+RELAXATION_S_PER_ARC = 5e-5
+"""Time the truck-work relaxation start takes per truck arc (model, solve, tour and insertions: 12 s at 500
+customers); the second start is left out when it would take more than half of its phase."""
 
 
 def _tour_budget_s(stop: StoppingCriterion) -> float:
