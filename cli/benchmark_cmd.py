@@ -34,6 +34,7 @@ BENCHMARKS = {
     "speed-models": "truckdrone.benchmarks.speed_models",
     "random-plans": "truckdrone.benchmarks.random_plans",
     "battery-speed": "truckdrone.benchmarks.battery_speed",
+    "limits": "truckdrone.benchmarks.limits",
 }
 """Benchmark name → module."""
 

@@ -8,6 +8,8 @@ speed, energy and SoC before/after (``docs/cli.md`` §"energy").
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from truckdrone.cli.model_args import build_model
@@ -49,7 +51,15 @@ def add_tasks_parser(esub) -> None:
 def _speeds(args) -> np.ndarray:
     if not (args.min_speed > 0 and args.max_speed >= args.min_speed and args.speed_step > 0):
         raise SpecError("speed", "need 0 < --min-speed <= --max-speed and --speed-step > 0")
+    count = math.floor((args.max_speed - args.min_speed) / args.speed_step) + 1
+    if count > MAX_SPEEDS:
+        raise SpecError("speed-step", f"{args.speed_step} m/s gives {count:.3g} speeds from {args.min_speed} to "
+                        f"{args.max_speed} m/s; at most {MAX_SPEEDS} (each is flown for every task)")
     return np.arange(args.min_speed, args.max_speed + 1e-9, args.speed_step)
+
+
+MAX_SPEEDS = 1000
+"""Most speeds on the grid of ``--min-speed``, ``--max-speed`` and ``--speed-step`` (the paper's has 11)."""
 
 
 def _battery(args, preset_battery: Battery):

@@ -57,7 +57,8 @@ def add_parser(sub) -> None:
     add_map_tiles(q)
     add_no_clobber(q)
     q.add_argument("--bound", type=float, default=None, metavar="S",
-                   help="also compute a lower bound on the makespan (routing.fstsp.bound), CP-SAT limited to S s")
+                   help="also compute a lower bound on the makespan (routing.fstsp.bound), CP-SAT limited to S s "
+                        "of the time limit")
     q.add_argument("--quiet", action="store_true",
                    help=f"no progress on stderr (else a line per new best plan and one every {HEARTBEAT_S:g} s)")
     q.add_argument("--json", action="store_true", help="print one JSON document instead of text")
@@ -112,6 +113,11 @@ def _limits(args, problem, started: float):
             raise InputError("--iterations applies to the heuristic on a truck with carried drones; "
                              f"for --method {args.method} on {problem.kind} problems give --time-limit")
     time_limit_s = _time_limit_s(args)
+    if time_limit_s is not None and args.bound is not None:     # the bound's CP-SAT run is inside the limit
+        if args.bound >= time_limit_s:
+            raise InputError(f"--bound {args.bound:g}: the bound's time is part of --time-limit {time_limit_s:g}; "
+                             "give it less")
+        time_limit_s -= args.bound
     spent = time.perf_counter() - started
     limits = [MaxRuntime(max(time_limit_s - spent, 0.01))] if time_limit_s is not None else []
     if args.iterations is not None:

@@ -39,7 +39,7 @@ from truckdrone.routing.fstsp.exact_tsp import chain_lower_bound, truck_only_tou
 from truckdrone.routing.problem import Problem
 from truckdrone.routing.result import Result, Statistics
 from truckdrone.routing.solution import Evaluation, Solution, Sortie
-from truckdrone.routing.stop import StoppingCriterion
+from truckdrone.routing.stop import MaxRuntime, MultipleCriteria, StoppingCriterion
 
 METHODS = ("auto", "cp-sat", "dp")
 """Values of ``method``."""
@@ -160,7 +160,19 @@ def solve_exact(problem: Problem, time_limit_s: float = 60.0, warm_start=None,
             say(f"dynamic programme: optimum {found[1]:.6f} s" if closed else
                 f"dynamic programme: plan re-timed at {best_eval.makespan_s:.6f} s, not {found[1]:.6f} s")
     remaining = deadline - time.perf_counter()
-    if remaining > 0 and not closed and not (use_dp and method == "dp"):
+    sorties = sum(len(t.candidates) for t in types)
+    if remaining > 0 and not closed and not (use_dp and method == "dp") and \
+            BUILD_S_PER_SORTIE * sorties > 0.5 * remaining:
+        # the model would not be built in time: the heuristic plans in the time left, the bound stays
+        say(f"CP-SAT: {sorties} candidate sorties take about {BUILD_S_PER_SORTIE * sorties:.0f} s to model, "
+            f"more than half of the {remaining:.1f} s left; the heuristic plans instead")
+        from truckdrone.routing.fstsp.solver import solve as heuristic
+
+        clock = MaxRuntime(max(deadline - time.perf_counter(), 0.05))
+        found = heuristic(problem, stop=clock if stop is None else MultipleCriteria([clock, stop]), seed=seed,
+                          initial=best_sol)
+        offer(found.solution, "heuristic")
+    elif remaining > 0 and not closed and not (use_dp and method == "dp"):
         model = exact_model.build(problem, types, best_eval.makespan_s, scale)
         _hint(model, best_sol, best_eval)
         solver = cp_model.CpSolver()
@@ -197,6 +209,11 @@ def solve_exact(problem: Problem, time_limit_s: float = 60.0, warm_start=None,
                        evaluations=len(trace))
     return Result(best_sol, best_eval, "optimal" if closed else "feasible", best_eval.makespan_s, bound,
                        runtime, stats)
+
+
+BUILD_S_PER_SORTIE = 4e-5
+"""Time to build and hint the CP-SAT model per candidate sortie (18 s for 440 000 at 100 customers); a
+model that would take over half the time left is not built."""
 
 
 def _chain_cost(problem: Problem) -> dict[int, float]:

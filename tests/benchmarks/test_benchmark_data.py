@@ -134,6 +134,7 @@ QUICK = {
     "random-plans": ["--workers", "1"],
     "tspd-exact": ["--time-limit", "10"],
     "battery-speed": [],
+    "limits": [],
 }
 """Options of the --quick runs below: short searches (the sample, not the limits, is under test)."""
 SLOW = ("exact", "multitrip")

@@ -89,6 +89,9 @@ def test_other_input_errors_exit_2(capsys, tmp_path):
     assert status == 2 and "exceeds the capacity" in err
     status, _, err = run(capsys, "--tasks", SET_A, "--speed-step", "0")
     assert status == 2 and "speed" in err
+    status, _, err = run(capsys, "--tasks", SET_A, "--speed-step", "1e-9")      # asked for 74.5 GiB
+    assert status == 2 and err.strip() == ("error: speed-step: 1e-09 m/s gives 1e+10 speeds from 1.0 to 11.0 m/s; "
+                                           "at most 1000 (each is flown for every task)")
     status, _, err = run(capsys, "--tasks", SET_A, "--model", "fixed-time")
     assert status == 2 and "no power curve" in err
 

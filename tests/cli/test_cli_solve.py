@@ -58,7 +58,7 @@ def test_solve_exact_reports_a_bound(capsys):
 
 
 def test_solve_heuristic_with_a_bound(capsys):
-    status, text, _ = run(capsys, "solve", examples_path("small-8"), "--time-limit", "1", "--drones", "2",
+    status, text, _ = run(capsys, "solve", examples_path("small-8"), "--time-limit", "11", "--drones", "2",
                           "--bound", "10", "--json", "--quiet")
     doc = json.loads(text)
     assert status == 0 and doc["feasible"]
@@ -108,3 +108,9 @@ def test_a_sortie_table_over_the_memory_budget_is_refused_before_it_is_built(cap
     monkeypatch.setenv("TRUCKDRONE_MAX_MEMORY_GIB", "lots")
     assert main(["solve", str(examples_path("uniform-20.json")), "--time-limit", "2"]) == 2
     assert "TRUCKDRONE_MAX_MEMORY_GIB: expected a number" in capsys.readouterr().err
+
+
+def test_the_bound_is_part_of_the_time_limit(capsys):
+    status, _, err = run(capsys, "solve", examples_path("small-8"), "--time-limit", "5", "--bound", "5")
+    assert status == 2 and err.strip() == ("error: --bound 5: the bound's time is part of --time-limit 5; "
+                                           "give it less")

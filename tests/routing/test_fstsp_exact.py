@@ -209,3 +209,18 @@ def test_truck_only_tour_is_the_shortest_and_the_chain_bound_is_below_the_optimu
     assert length(truck_only_tour(problem)) == pytest.approx(best, abs=1e-9)
     cost = {j: 90.0 for j in problem.customers}  # s_L + s_R = 60 + 30 s, what the driver spends per sortie
     assert 0.0 < chain_lower_bound(problem, cost) <= optimum
+
+
+def test_a_model_too_large_for_the_time_left_is_not_built(monkeypatch):
+    """Building the CP-SAT model of 100 customers took 16 s at a 5-s limit: when the estimate says it
+    would take over half the time left, the heuristic plans in that time instead."""
+    from truckdrone.routing.fstsp import exact, exact_model
+
+    problem = random_problem(8, seed=3, n_drones=2)
+    built, said = [], []
+    monkeypatch.setattr(exact_model, "build", lambda *a, **k: built.append(1))
+    monkeypatch.setattr(exact, "BUILD_S_PER_SORTIE", 1e3)
+    result = solve_exact(problem, time_limit_s=2.0, log=said.append)
+    assert not built and any("the heuristic plans instead" in line for line in said)
+    assert result.status == "feasible" and evaluate(problem, result.solution).feasible
+    assert result.objective_s <= evaluate(problem, Solution(truck_only_tour(problem))).makespan_s + 1e-9
