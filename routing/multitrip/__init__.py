@@ -36,11 +36,11 @@ __all__ = ["DroneClass", "MultiTripEvaluation", "MultiTripProblem", "MultiTripSo
 HEURISTIC_PAIR_SHARE = 0.1
 """Share of the heuristic's time limit spent enumerating one- and two-customer trips for recombination."""
 
-WARM_START_SHARE = 0.15
-"""Share of the exact method's time limit spent on a heuristic plan that starts CP-SAT (instances
-of more than :data:`WARM_START_MIN_CUSTOMERS` customers), at most :data:`WARM_START_MAX_S`."""
-
 WARM_START_MAX_S = 3.0
+"""Time the exact method spends on a heuristic plan that starts CP-SAT (instances of more than
+:data:`WARM_START_MIN_CUSTOMERS` customers): this, at most half the time limit.  The plan is also
+what the method returns when the pool cannot be solved in time (Set_A1_Cust_45_1 at 5 s: 177 000
+trips)."""
 
 WARM_START_MIN_CUSTOMERS = 10
 
@@ -101,7 +101,7 @@ def solve(problem: MultiTripProblem, method: str = "heuristic", time_limit_s: fl
         from truckdrone.routing.multitrip.solve_heuristic import solve_heuristic
         hint = None
         if problem.n_customers > WARM_START_MIN_CUSTOMERS and servable:
-            warm_s = min(WARM_START_SHARE * time_limit_s, WARM_START_MAX_S)
+            warm_s = min(0.5 * time_limit_s, WARM_START_MAX_S)
             warm, _, _ = solve_heuristic(problem, servable, time_limit_s=warm_s, seed=seed)
             hint = warm.trips if warm.penalty_s == 0 else None
         left = max(0.5, time_limit_s - (time.perf_counter() - t0))
