@@ -65,9 +65,10 @@ def drone_customers(problem: Problem) -> list[int]:
 class _Judge:
     """Plans of both parts for a partition, cached by the based drones' customers."""
 
-    def __init__(self, problem: Problem, seed: int):
+    def __init__(self, problem: Problem, seed: int, stop: StoppingCriterion | None = None):
         self.problem = problem
         self.seed = seed
+        self.stop = stop
         self.cache: dict[frozenset, tuple] = {}
         self.plans = 0
 
@@ -82,7 +83,7 @@ class _Judge:
         if not customers:
             return 0.0, ()
         part = based_part(self.problem, customers)
-        res = solve_trips(part.problem, "heuristic", time_limit_s=max(budget_s, 0.05), seed=self.seed)
+        res = solve_trips(part.problem, "heuristic", time_limit_s=max(budget_s, 0.05), seed=self.seed, stop=self.stop)
         if res.solution is None or res.solution.unserved or not res.evaluation.feasible:
             return math.inf, ()
         return res.objective_s, lift_trips(part, res.solution.trips)
@@ -128,7 +129,7 @@ def solve_heuristic(problem: Problem, stop: StoppingCriterion, seed: int = 0) ->
     started = time.perf_counter()
     stop.start()
     rng = random.Random(seed)
-    judge = _Judge(problem, seed)
+    judge = _Judge(problem, seed, stop)
     movable = drone_customers(problem)
     budget = _budget(stop, len(movable))
     based = frozenset(movable)
@@ -177,7 +178,8 @@ def solve_heuristic(problem: Problem, stop: StoppingCriterion, seed: int = 0) ->
     ev = evaluate(problem, solution)
     if not problem.carried:
         joint_s = 0.95 * left if math.isfinite(left) else polish
-        joint = _joint(problem, max(joint_s, 4 * budget), seed, enumeration_share=0.3, hint=solution if ev.feasible else None)
+        joint = _joint(problem, max(joint_s, 4 * budget), seed, enumeration_share=0.3,
+                       hint=solution if ev.feasible else None, stop=stop)
         if joint.evaluation is not None and joint.evaluation.feasible and (
                 not ev.feasible or joint.objective_s < ev.makespan_s - 1e-9):
             solution, ev = joint.solution, joint.evaluation
@@ -258,7 +260,7 @@ class TruckCircuit:
         self.route = tuple(route)
 
 
-def solve_exact(problem: Problem, time_limit_s: float, seed: int = 0) -> Result:
+def solve_exact(problem: Problem, time_limit_s: float, seed: int = 0, stop: StoppingCriterion | None = None) -> Result:
     """A truck (no carried drones) and based drones, solved to optimality by one CP-SAT model.
 
     Raises
@@ -269,16 +271,16 @@ def solve_exact(problem: Problem, time_limit_s: float, seed: int = 0) -> Result:
     if problem.carried:
         raise InputError("method exact: a truck that carries drones together with based drones is planned by the "
                          "heuristic only (method heuristic)")
-    return _joint(problem, time_limit_s, seed, enumeration_share=0.4)
+    return _joint(problem, time_limit_s, seed, enumeration_share=0.4, stop=stop)
 
 
 def _joint(problem: Problem, time_limit_s: float, seed: int, enumeration_share: float,
-           hint: Solution | None = None) -> Result:
+           hint: Solution | None = None, stop: StoppingCriterion | None = None) -> Result:
     """The joint CP-SAT model over the trips enumerated in ``enumeration_share`` of the time (and ``hint``'s)."""
     started = time.perf_counter()
     part = based_part(problem)
     eligible = {int(k) for k, n in enumerate(part.nodes) if k and problem.drone_eligible[n]}
-    pool = enumerate_trips(part.problem, time_limit_s=enumeration_share * time_limit_s)
+    pool = enumerate_trips(part.problem, time_limit_s=enumeration_share * time_limit_s, stop=stop)
     keep = [t for t, cust in enumerate(pool.customers) if all(c in eligible for c in cust)]
     pool = _subpool(pool, keep)
     local_hint = None
@@ -291,7 +293,7 @@ def _joint(problem: Problem, time_limit_s: float, seed: int, enumeration_share: 
                 pool.add(k, trip.customers, data, 0)
     truck = TruckCircuit(problem, hint.truck_route if hint is not None else None)
     left = max(0.5, time_limit_s - (time.perf_counter() - started))
-    res = solve_pool(part.problem, pool, left, seed=seed, hint=local_hint, alternative=truck)
+    res = solve_pool(part.problem, pool, left, seed=seed, hint=local_hint, alternative=truck, stop=stop)
     runtime = time.perf_counter() - started
     if res.trips is None:
         return Result(None, None, "unknown", math.inf, None, runtime, Statistics(iterations=len(pool)))

@@ -109,10 +109,10 @@ def without_idle_drones(problem: Problem) -> Problem:
 def _dispatch(problem, stop, method, seed, initial, progress, clock) -> Result:
     kind = problem.kind
     if kind == "multitrip":
-        return _solve_based(problem, method, clock, seed)
+        return _solve_based(problem, method, clock, seed, stop)
     if kind == "pdstsp":
         if method == "exact":
-            return pdstsp.solve_exact(problem, clock, seed)
+            return pdstsp.solve_exact(problem, clock, seed, stop)
         return pdstsp.solve_heuristic(problem, stop, seed)
     if method == "exact":
         return solve_truck_exact(problem, time_limit_s=clock, warm_start=initial, seed=seed, stop=stop)
@@ -221,11 +221,11 @@ def giant_tour_fits(problem: Problem) -> bool:
     return handling == 0 and not problem.truck_service_s.any()
 
 
-def _solve_based(problem: Problem, method: str, time_limit_s: float, seed: int) -> Result:
+def _solve_based(problem: Problem, method: str, time_limit_s: float, seed: int, stop: StoppingCriterion) -> Result:
     """Based drones only: the multi-trip solvers on the drones' view, the plan lifted back and re-evaluated."""
     eligible = [c for c in problem.customers if problem.drone_eligible[c]]
     part = based_part(problem, eligible)
-    res = solve_trips(part.problem, method, time_limit_s=time_limit_s, seed=seed)
+    res = solve_trips(part.problem, method, time_limit_s=time_limit_s, seed=seed, stop=stop)
     if res.solution is None:
         return Result(None, None, res.status, math.inf, res.bound_s, res.runtime_s, res.statistics)
     solution = Solution(trips=lift_trips(part, res.solution.trips))

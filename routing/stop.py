@@ -14,6 +14,7 @@ do not (the number of iterations done in the time depends on the machine).
 from __future__ import annotations
 
 import math
+import threading
 import time
 
 from truckdrone.energy.errors import InputError
@@ -208,3 +209,36 @@ class Interrupt(StoppingCriterion):
 
     def remaining_s(self) -> float:
         return 0.0 if self._set else math.inf
+
+
+def stopped(stop: "StoppingCriterion | None") -> bool:
+    """Whether ``stop`` (None: never) has no time left: its limit reached or an :class:`Interrupt` set."""
+    return stop is not None and stop.remaining_s() <= 0
+
+
+class StopSearchOn:
+    """While active, a thread calls ``solver.StopSearch()`` (a CP-SAT solver) once ``stop`` has no time left.
+
+    Checked ten times a second, so that a signal ends a long CP-SAT solve at once.
+    """
+
+    def __init__(self, stop: "StoppingCriterion | None", solver):
+        self._stop, self._solver, self._done = stop, solver, threading.Event()
+        self._thread = threading.Thread(target=self._watch, daemon=True) if stop is not None else None
+
+    def _watch(self) -> None:
+        while not self._done.wait(0.1):
+            if self._stop.remaining_s() <= 0:
+                self._solver.StopSearch()
+                return
+
+    def __enter__(self):
+        if self._thread is not None:
+            self._thread.start()
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self._done.set()
+        if self._thread is not None:
+            self._thread.join()
+

@@ -24,7 +24,6 @@ from __future__ import annotations
 import math
 import os
 import signal
-import threading
 import time
 from typing import Callable
 
@@ -39,7 +38,7 @@ from truckdrone.routing.fstsp.exact_tsp import chain_lower_bound, truck_only_tou
 from truckdrone.routing.problem import Problem
 from truckdrone.routing.result import Result, Statistics
 from truckdrone.routing.solution import Evaluation, Solution, Sortie
-from truckdrone.routing.stop import MaxRuntime, MultipleCriteria, StoppingCriterion
+from truckdrone.routing.stop import MaxRuntime, MultipleCriteria, StopSearchOn, StoppingCriterion
 
 METHODS = ("auto", "cp-sat", "dp")
 """Values of ``method``."""
@@ -185,7 +184,7 @@ def solve_exact(problem: Problem, time_limit_s: float = 60.0, warm_start=None,
         recorder = _Recorder(model, start, say)
         if signal.getsignal(signal.SIGINT) is not signal.default_int_handler:
             solver.parameters.catch_sigint_signal = False  # the caller handles Ctrl-C (through ``stop``)
-        with _StopSearchOn(stop, solver):
+        with StopSearchOn(stop, solver):
             status = solver.Solve(model.cp, recorder)
         branches = int(solver.NumBranches())
         if recorder.values is not None:
@@ -220,30 +219,6 @@ def _chain_cost(problem: Problem) -> dict[int, float]:
     """Least time the truck's chain spends on a sortie serving each customer [s] (see :func:`chain_lower_bound`)."""
     h = held_times(problem)[0]
     return {j: float(h[j]) for j in range(1, problem.end_depot) if math.isfinite(h[j])}
-
-
-class _StopSearchOn:
-    """While active, a thread calls ``solver.StopSearch()`` once ``stop`` has no time left."""
-
-    def __init__(self, stop: StoppingCriterion | None, solver: cp_model.CpSolver):
-        self._stop, self._solver, self._done = stop, solver, threading.Event()
-        self._thread = threading.Thread(target=self._watch, daemon=True) if stop is not None else None
-
-    def _watch(self) -> None:
-        while not self._done.wait(0.1):
-            if self._stop.remaining_s() <= 0:
-                self._solver.StopSearch()
-                return
-
-    def __enter__(self):
-        if self._thread is not None:
-            self._thread.start()
-        return self
-
-    def __exit__(self, *exc) -> None:
-        self._done.set()
-        if self._thread is not None:
-            self._thread.join()
 
 
 class _Recorder(cp_model.CpSolverSolutionCallback):

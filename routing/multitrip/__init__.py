@@ -29,6 +29,7 @@ from truckdrone.routing.multitrip.problem import DroneClass, MultiTripProblem, o
 from truckdrone.routing.multitrip.solution import MultiTripEvaluation, MultiTripSolution, Trip
 from truckdrone.routing.multitrip.trips import evaluate_trips
 from truckdrone.routing.result import Result, Statistics
+from truckdrone.routing.stop import StoppingCriterion
 
 __all__ = ["DroneClass", "MultiTripEvaluation", "MultiTripProblem", "MultiTripSolution", "Trip",
            "evaluate", "only_customers", "servable_customers", "solve"]
@@ -71,7 +72,8 @@ def _without_idle_drones(problem: MultiTripProblem) -> tuple[MultiTripProblem, l
     return replace(problem, fleet=fleet), ids
 
 
-def solve(problem: MultiTripProblem, method: str = "heuristic", time_limit_s: float = 30.0, seed: int = 0) -> Result:
+def solve(problem: MultiTripProblem, method: str = "heuristic", time_limit_s: float = 30.0, seed: int = 0,
+          stop: StoppingCriterion | None = None) -> Result:
     """Plan the trips of every drone.
 
     Parameters
@@ -86,6 +88,10 @@ def solve(problem: MultiTripProblem, method: str = "heuristic", time_limit_s: fl
         Wall-time limit [s].
     seed : int
         Random seed.
+    stop : StoppingCriterion, optional
+        Also stop once it has no time left (e.g. a set
+        :class:`~truckdrone.routing.stop.Interrupt`): the search ends at its
+        next check, a CP-SAT solve within 0.1 s, and the best plan so far is returned.
     """
     if method not in ("heuristic", "exact"):
         raise InputError(f"method must be 'heuristic' or 'exact', got {method!r}")
@@ -102,10 +108,10 @@ def solve(problem: MultiTripProblem, method: str = "heuristic", time_limit_s: fl
         hint = None
         if problem.n_customers > WARM_START_MIN_CUSTOMERS and servable:
             warm_s = min(0.5 * time_limit_s, WARM_START_MAX_S)
-            warm, _, _ = solve_heuristic(problem, servable, time_limit_s=warm_s, seed=seed)
+            warm, _, _ = solve_heuristic(problem, servable, time_limit_s=warm_s, seed=seed, stop=stop)
             hint = warm.trips if warm.penalty_s == 0 else None
         left = max(0.5, time_limit_s - (time.perf_counter() - t0))
-        result, pool, status = solve_exact(problem, time_limit_s=left, seed=seed, hint=hint)
+        result, pool, status = solve_exact(problem, time_limit_s=left, seed=seed, hint=hint, stop=stop)
         trips = result.trips
         if trips is None and hint is not None:
             trips, status = hint, "feasible"
@@ -116,7 +122,7 @@ def solve(problem: MultiTripProblem, method: str = "heuristic", time_limit_s: fl
     else:
         from truckdrone.routing.multitrip.solve_heuristic import solve_heuristic
         plan, search, trace = solve_heuristic(problem, servable, time_limit_s=time_limit_s * (1 - HEURISTIC_PAIR_SHARE),
-                                              seed=seed, pair_time_s=time_limit_s * HEURISTIC_PAIR_SHARE)
+                                              seed=seed, pair_time_s=time_limit_s * HEURISTIC_PAIR_SHARE, stop=stop)
         trips = plan.trips
         status = "feasible"
         evaluations = search.checker.checks

@@ -20,6 +20,7 @@ import numpy as np
 from truckdrone.routing.multitrip.monotone import energy_lower_bound_j, pruning_rule
 from truckdrone.routing.multitrip.problem import MultiTripProblem
 from truckdrone.routing.multitrip.trips import TripData, evaluate_trips
+from truckdrone.routing.stop import StoppingCriterion, stopped
 
 CHUNK_ROWS = 50_000
 """Trips evaluated per vectorised call."""
@@ -121,7 +122,8 @@ def _set_keys(seqs: np.ndarray, n_nodes: int) -> np.ndarray:
 
 
 def enumerate_trips(problem: MultiTripProblem, max_trips: int = 2_000_000, max_size: int | None = None,
-                    time_limit_s: float = float("inf"), pool: TripPool | None = None) -> TripPool:
+                    time_limit_s: float = float("inf"), pool: TripPool | None = None,
+                    stop: StoppingCriterion | None = None) -> TripPool:
     """All non-dominated feasible trips of every class.
 
     Parameters
@@ -135,9 +137,15 @@ def enumerate_trips(problem: MultiTripProblem, max_trips: int = 2_000_000, max_s
         Stop (``complete = False``) after this time [s].
     pool : TripPool, optional
         Add to this pool.
+    stop : StoppingCriterion, optional
+        Also stop (``complete = False``) once it has no time left.
     """
     pool = pool if pool is not None else TripPool()
     t0 = time.perf_counter()
+
+    def out() -> bool:
+        return time.perf_counter() - t0 > time_limit_s or stopped(stop)
+
     n_nodes = problem.parcel_kg.size
     timed = problem.has_time_windows or np.isfinite(problem.horizon_s)
     for k, cls in enumerate(problem.fleet):
@@ -147,12 +155,12 @@ def enumerate_trips(problem: MultiTripProblem, max_trips: int = 2_000_000, max_s
         level = servable[:, None]
         size = 1
         while level.shape[0]:
-            if time.perf_counter() - t0 > time_limit_s:
+            if out():
                 pool.complete = False
                 break
             survivors = []
             for lo in range(0, level.shape[0], CHUNK_ROWS):
-                if time.perf_counter() - t0 > time_limit_s:     # within a level too: a level may be long
+                if out():     # within a level too: a level may be long
                     pool.complete = False
                     break
                 seqs = level[lo:lo + CHUNK_ROWS]
@@ -180,7 +188,7 @@ def enumerate_trips(problem: MultiTripProblem, max_trips: int = 2_000_000, max_s
                         pool.add(k, seqs[row], data, row)
                 survivors.append(seqs[grow])
             frontier = np.concatenate(survivors) if survivors else np.empty((0, size), dtype=np.intp)
-            if not pool.complete and time.perf_counter() - t0 > time_limit_s:
+            if not pool.complete and out():
                 break
             if size >= cls.max_parcels or frontier.shape[0] == 0:
                 break

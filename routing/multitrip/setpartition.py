@@ -32,6 +32,7 @@ from truckdrone.routing.multitrip.pool import TripPool
 from truckdrone.routing.multitrip.problem import MultiTripProblem
 from truckdrone.routing.multitrip.solution import Trip
 from truckdrone.routing.problem import J_PER_KWH
+from truckdrone.routing.stop import StoppingCriterion, StopSearchOn, stopped
 
 TIME_SCALE = 1000.0
 """Model time units per second (1 ms)."""
@@ -93,11 +94,13 @@ class Alternative(Protocol):
 
 def solve_pool(problem: MultiTripProblem, pool: TripPool, time_limit_s: float, seed: int = 0,
                hint: tuple[Trip, ...] | None = None, log: bool = False,
-               alternative: Alternative | None = None) -> PoolSolution:
+               alternative: Alternative | None = None, stop: StoppingCriterion | None = None) -> PoolSolution:
     """Best choice and schedule of trips from ``pool`` within ``time_limit_s``.
 
     With ``alternative`` every customer is served by a trip or by it, and the
     makespan covers both (the parallel drone scheduling TSP's joint model).
+    ``stop`` also ends the build and every CP-SAT stage (within 0.1 s) once
+    it has no time left; the best solution found so far is kept.
     """
     t_start = time.perf_counter()
     model = cp_model.CpModel()
@@ -119,7 +122,7 @@ def solve_pool(problem: MultiTripProblem, pool: TripPool, time_limit_s: float, s
     building = t_start + BUILD_SHARE * time_limit_s
     unbuilt = PoolSolution(None, False, False, None, ())      # no time left to solve what is built
     for t in range(n):
-        if t % 1000 == 999 and time.perf_counter() > building:
+        if t % 1000 == 999 and (time.perf_counter() > building or stopped(stop)):
             return unbuilt
         s = model.new_int_var(0, max(lst[t], 0), f"s{t}")
         tk = turn[cls_of[t]]
@@ -189,12 +192,12 @@ def solve_pool(problem: MultiTripProblem, pool: TripPool, time_limit_s: float, s
                 model.add_hint(starts[t], min(max(int(round(chosen[t].start_s * TIME_SCALE)), 0), max(lst[t], 0)))
     stages, optimal, bound, values = [], True, None, None
     n_obj = len(problem.objective)
-    clock = _SolveClock(t_start + time_limit_s, SOLVE_OVERHEAD_S_PER_TRIP * n)
+    clock = _SolveClock(t_start + time_limit_s, SOLVE_OVERHEAD_S_PER_TRIP * n, stop)
     if problem.objective[0] == "makespan" and n and alternative is None and clock.left() > 0.5 * time_limit_s:
         _work_cut(model, solver, x, dur, turn, cls_of, problem, clock, min(0.3 * time_limit_s, 0.3 * clock.left()))
     for k, name in enumerate(problem.objective):
         left = clock.left()
-        if left < 0.1:                  # a stage that would end after the limit is not started
+        if left < 0.1 or stopped(stop):     # a stage that would end after the limit is not started
             optimal = False
             break
         model.minimize(exprs[name])
@@ -327,9 +330,10 @@ class _SolveClock:
     :data:`SOLVE_OVERHEAD_S_PER_TRIP` per trip).
     """
 
-    def __init__(self, end: float, overrun_s: float) -> None:
+    def __init__(self, end: float, overrun_s: float, stop: StoppingCriterion | None = None) -> None:
         self.end = end
         self.overrun_s = overrun_s
+        self.stop = stop
 
     def left(self) -> float:
         """Seconds left for solving: to the end, less the expected overrun of one call."""
@@ -339,7 +343,8 @@ class _SolveClock:
         """``solver.solve(model)`` within ``limit_s`` (at least 0.05 s); records its overrun."""
         solver.parameters.max_time_in_seconds = max(0.05, limit_s)
         t = time.perf_counter()
-        status = solver.solve(model)
+        with StopSearchOn(self.stop, solver):
+            status = solver.solve(model)
         self.overrun_s = max(time.perf_counter() - t - solver.parameters.max_time_in_seconds, self.overrun_s)
         return status
 

@@ -15,23 +15,24 @@ from truckdrone.routing.multitrip.pool import TripPool, enumerate_trips
 from truckdrone.routing.multitrip.problem import MultiTripProblem
 from truckdrone.routing.multitrip.setpartition import PoolSolution, solve_pool
 from truckdrone.routing.multitrip.trips import evaluate_trips
+from truckdrone.routing.stop import StoppingCriterion
 
 ENUMERATION_SHARE = 0.4
 """Largest share of the time limit spent enumerating trips."""
 
 
 def solve_exact(problem: MultiTripProblem, time_limit_s: float = 60.0, seed: int = 0, max_trips: int = 2_000_000,
-                hint=None) -> tuple[PoolSolution, TripPool, str]:
-    """Enumerate and solve; returns (pool solution, pool, status)."""
+                hint=None, stop: StoppingCriterion | None = None) -> tuple[PoolSolution, TripPool, str]:
+    """Enumerate and solve; returns (pool solution, pool, status).  ``stop``: see :func:`routing.multitrip.solve`."""
     t0 = time.perf_counter()
-    pool = enumerate_trips(problem, max_trips=max_trips, time_limit_s=ENUMERATION_SHARE * time_limit_s)
+    pool = enumerate_trips(problem, max_trips=max_trips, time_limit_s=ENUMERATION_SHARE * time_limit_s, stop=stop)
     for trip in hint or ():          # a hinted order may be one the dominance filter left out
         k = int(problem.drone_class_index[trip.drone])
         data = evaluate_trips(problem, k, np.asarray([trip.customers]))
         if data.feasible[0]:
             pool.add(k, trip.customers, data, 0)
     left = max(0.5, time_limit_s - (time.perf_counter() - t0))
-    result = solve_pool(problem, pool, left, seed=seed, hint=hint)
+    result = solve_pool(problem, pool, left, seed=seed, hint=hint, stop=stop)
     proven = pool.complete and pool.exact_pruning
     if result.trips is None:
         status = "infeasible" if (result.infeasible and proven) else "unknown"

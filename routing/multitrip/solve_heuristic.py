@@ -29,6 +29,7 @@ from truckdrone.routing.multitrip.relaxed import relaxed_routes
 from truckdrone.routing.multitrip.schedule import Plan, PlannedTrip, objective_key, schedule, travel_s
 from truckdrone.routing.multitrip.setpartition import solve_pool
 from truckdrone.routing.problem import J_PER_KWH
+from truckdrone.routing.stop import StoppingCriterion, stopped
 
 CANDIDATES_SCHEDULED = 6
 """Candidate moves per customer whose full plan is rebuilt."""
@@ -192,12 +193,12 @@ class Search:
                 candidates.append((self._delta([self.trips[a], self.trips[b]], [ra.trip, rb.trip]), trips))
         return self._try(candidates)
 
-    def local_search(self, deadline: float) -> None:
+    def local_search(self, deadline: float, stop: StoppingCriterion | None = None) -> None:
         improved = True
         while improved and time.perf_counter() < deadline:
             improved = False
             for c in self.rng.permutation(self.servable):
-                if time.perf_counter() >= deadline:
+                if time.perf_counter() >= deadline or stopped(stop):
                     return
                 c = int(c)
                 if self.relocate(c) or self.swap(c):
@@ -223,16 +224,16 @@ class Search:
 
 
 def solve_heuristic(problem: MultiTripProblem, servable: list[int], time_limit_s: float = 30.0, seed: int = 0,
-                    pair_time_s: float = 0.0):
+                    pair_time_s: float = 0.0, stop: StoppingCriterion | None = None):
     """Best plan found within ``time_limit_s`` (+ ``pair_time_s``); returns (plan, search, trace).
 
     ``pair_time_s`` [s] is spent enumerating one- and two-customer trips into
-    the pool that recombination chooses from.
+    the pool that recombination chooses from.  ``stop``: see :func:`routing.multitrip.solve`.
     """
     t0 = time.perf_counter()
     search = Search(problem, servable, seed)
     if pair_time_s > 0:
-        enumerate_trips(problem, max_size=2, time_limit_s=pair_time_s, pool=search.pool)
+        enumerate_trips(problem, max_size=2, time_limit_s=pair_time_s, pool=search.pool, stop=stop)
     deadline = time.perf_counter() + time_limit_s
     trace = []
     if not servable:
@@ -244,17 +245,18 @@ def solve_heuristic(problem: MultiTripProblem, servable: list[int], time_limit_s
     best_trips = list(search.trips)
     trace.append((time.perf_counter() - t0, best.key))
     stall = 0
-    while time.perf_counter() < deadline:
-        search.local_search(deadline)
+    while time.perf_counter() < deadline and not stopped(stop):
+        search.local_search(deadline, stop)
         if search.plan.key < best.key:
             best, best_trips = search.plan, list(search.trips)
             trace.append((time.perf_counter() - t0, best.key))
         stall += 1
         left = deadline - time.perf_counter()
-        if left <= 0.05:
+        if left <= 0.05 or stopped(stop):
             break
         if stall % 3 == 0 and len(search.pool) > len(best_trips):
-            result = solve_pool(problem, search.pool, min(max(1.0, 0.25 * left), left), seed=seed, hint=best.trips)
+            result = solve_pool(problem, search.pool, min(max(1.0, 0.25 * left), left), seed=seed, hint=best.trips,
+                                stop=stop)
             if result.trips is not None:
                 chosen = _planned(search, result.trips)
                 plan = _plan_of(problem, result.trips, chosen)

@@ -9,18 +9,21 @@ import threading
 
 import pytest
 
+from tests.conftest import shared_path
 from truckdrone.instances.generate import generate
 from truckdrone.instances.json_format import write_problem
 
 TIMEOUT_S = 120
 
 
-def solve_and_signal(tmp_path, n_customers: int, signum: int):
-    """Start ``truckdrone solve`` on a generated problem, send ``signum`` after the first progress line."""
-    problem = write_problem(tmp_path / f"gen-{n_customers}.json", generate(n_customers, seed=1))
+def solve_and_signal(tmp_path, n_customers: int, signum: int, problem=None, options=(), trigger: str = "best"):
+    """Start ``truckdrone solve`` (on a generated problem by default), send ``signum`` after the first
+    progress line that holds ``trigger``."""
+    if problem is None:
+        problem = write_problem(tmp_path / f"gen-{n_customers}.json", generate(n_customers, seed=1))
     out = tmp_path / "plan.json"
-    argv = [sys.executable, "-m", "truckdrone", "solve", str(problem), "--time-limit", "600", "--out", str(out),
-            "--json"]
+    argv = [sys.executable, "-m", "truckdrone", "solve", str(problem), *options, "--time-limit", "600",
+            "--out", str(out), "--json"]
     proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     timer = threading.Timer(TIMEOUT_S, proc.kill)
     timer.start()
@@ -28,7 +31,7 @@ def solve_and_signal(tmp_path, n_customers: int, signum: int):
         err = []
         for line in proc.stderr:  # a progress line: "[ 1.0 s] iteration 12  best 1234.5 s"
             err.append(line)
-            if "best" in line:
+            if trigger in line:
                 proc.send_signal(signum)
                 break
         stdout, rest = proc.communicate()
@@ -50,3 +53,24 @@ def test_signal_writes_the_best_plan_so_far(tmp_path, n_customers, signum, statu
     served = set(written["truck_route"]) | {c for s in written["sorties"] for c in s["customers"]}
     assert set(range(1, n_customers + 1)) <= served
     assert not [p for p in os.listdir(tmp_path) if p.startswith(".")]
+
+
+@pytest.mark.parametrize("method, n", [("heuristic", 20), ("exact", 45)])
+def test_a_signal_stops_the_multi_trip_solvers_at_once(tmp_path, method, n):
+    """Based drones only (Cheng et al.'s files): the search stops at the signal, not at the 600-s limit,
+    and the plan so far is printed and written (the exact method's: its warm start's)."""
+    from truckdrone.benchmarks.data import sample_root
+
+    name = f"Set_A1_Cust_{n}_1.txt"
+    path = sample_root() / "cheng_drp_a" / name if n == 20 else shared_path("data", "cheng_drp_a", name)
+    code, stdout, stderr, out = solve_and_signal(tmp_path, n, signal.SIGINT, problem=path,
+                                                 options=("--problem", "multitrip", "--method", method,
+                                                          "--objective", "travel"),
+                                                 trigger="searching")
+    assert code == 130, stderr
+    doc = json.loads(stdout)
+    assert doc["status"] == "interrupted" and doc["feasible"] is True
+    assert doc["runtime_s"] < 30
+    written = json.loads(out.read_text())
+    assert sorted(c for t in written["trips"] for c in t["customers"]) == list(range(1, n + 1))
+
