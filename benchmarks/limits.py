@@ -10,6 +10,9 @@ kinds of case:
     500-node TSP-D file, a 100-customer variable-speed problem): it must
     exit 0 and end within ``max(1.1 S, S + 1)`` seconds, loading the
     package, reading and writing included (``docs/cli.md``).
+``prompt``
+    A command without a time limit that must answer within 5 s (the best
+    order of one 100-km task, which took 272 s).
 ``refused``
     A request beyond what can help or what memory holds (``--drones 1e9``,
     1 500 customers, a speed grid of 10¹⁰ speeds, 2 000 tasks to order, a
@@ -45,7 +48,7 @@ from truckdrone.benchmarks.sweep import run_sweep
 from truckdrone.instances.atomic import write_text_atomic
 
 REFUSAL_S = 5.0
-"""Longest a refusal may take [s]."""
+"""Longest a refusal, or a command that must answer promptly, may take [s]."""
 
 _RUN = ("import sys\n"
         "from truckdrone.cli.main import main\n"
@@ -97,6 +100,8 @@ def cases(out_dir: Path, quick: bool, data=None) -> pd.DataFrame:
         ("memory-1500-customers", "refused", ["solve", p["gen1500"], "--max-memory", "8"], math.nan),
         ("tasks-2000-best-order", "refused", ["energy", "tasks", "--drone", "ar-drone-2", "--battery", "soc-aware",
                                               "--tasks", p["tasks2000"], "--order", "best"], math.nan),
+        ("tasks-one-100-km-best-order", "prompt", ["energy", "tasks", "--drone", "ar-drone-2", "--battery",
+                                                   "soc-aware", "--tasks", p["far"], "--order", "best"], math.nan),
         ("speed-grid-1e10", "refused", ["energy", "tasks", "--drone", "ar-drone-2", "--battery", "soc-aware",
                                         "--tasks", p["far"], "--speed-step", "1e-9"], math.nan),
     ]
@@ -128,7 +133,7 @@ def cases(out_dir: Path, quick: bool, data=None) -> pd.DataFrame:
         note("no mfstsp_vds/ problem of 100 customers: the variable-speed case is left out")
     table = []
     for case_id, kind, argv, limit in rows:
-        if quick and not (kind == "refused" or limit <= 5.0):
+        if quick and not (kind != "limit" or limit <= 5.0):
             continue
         argv = [str(a) for a in argv]
         if kind == "limit":
@@ -166,6 +171,9 @@ def task(params: dict) -> list[dict]:
         except (json.JSONDecodeError, AttributeError):
             status = "no JSON"
         ok = proc.returncode == 0 and wall <= bound
+    elif params["kind"] == "prompt":
+        bound = REFUSAL_S
+        ok = proc.returncode == 0 and wall <= bound
     else:
         bound = REFUSAL_S
         ok = proc.returncode == 2 and len(errors) == 1 and wall <= bound and "Traceback" not in proc.stderr
@@ -176,7 +184,8 @@ def task(params: dict) -> list[dict]:
 def _report(results: pd.DataFrame, path: Path) -> None:
     lines = ["# Limits", "",
              f"{int(results['ok'].sum())} of {len(results)} cases within their bound (a limit S: max(1.1 S, S + 1) s "
-             f"from the process start; a refusal: exit 2, one error line, {REFUSAL_S:g} s).", "",
+             f"from the process start; a prompt answer: exit 0 within {REFUSAL_S:g} s; a refusal: exit 2, one "
+             f"error line, {REFUSAL_S:g} s).", "",
              "| case | kind | limit [s] | wall [s] | bound [s] | ok | peak [MiB] | status / error |",
              "|---|---|---|---|---|---|---|---|"]
     for r in results.to_dict("records"):
