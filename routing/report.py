@@ -26,13 +26,17 @@ def schedule_text(problem: Problem, evaluation: Evaluation) -> str:
     lines = [f"problem {problem.name}: makespan {evaluation.makespan_s:.3f} s "
              f"({'feasible' if evaluation.feasible else 'INFEASIBLE'})"]
     groups = dict(tuple(df.groupby("vehicle", sort=False)))
+    stops = {(f"drone {t.drone}", t.start_s): ",".join(map(str, t.customers)) for t in evaluation.trips}
     for vehicle in ["truck"] + [f"drone {d}" for d in problem.drone_ids]:
         part = groups.get(vehicle)
         if part is None:
             continue
         lines.append(f"{vehicle}:")
         for r in part.itertuples():
-            where = f"{r.from_node}" if r.from_node == r.to_node else f"{r.from_node} -> {r.to_node}"
+            if r.activity == "trip":
+                where = f"0 -> {stops.get((vehicle, r.start_s), '?')} -> 0"
+            else:
+                where = f"{r.from_node}" if r.from_node == r.to_node else f"{r.from_node} -> {r.to_node}"
             lines.append(f"  {r.start_s:10.3f} - {r.end_s:10.3f}  {r.activity:<16} {where}")
     for t in sch.sorties:
         s = t.sortie

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 import math
 from types import SimpleNamespace
 
@@ -153,6 +154,12 @@ def test_cli_run(tmp_path, capsys):
     # the plan written with --out is a solution file that evaluate reads back
     assert main(["evaluate", str(path), "--solution", str(out), "--json"]) == 0
     assert json.loads(capsys.readouterr().out)[0]["makespan_s"] == pytest.approx(report["objective_s"])
+    # the text schedule names each trip's customers in flight order, as the trip lines below it do
+    assert main(["show", str(path), "--solution", str(out)]) == 0
+    text = capsys.readouterr().out
+    for t in report["trips"]:
+        stops = f"0 -> {','.join(map(str, t['customers']))} -> 0"
+        assert re.search(rf"^ +[0-9.]+ - +[0-9.]+  trip +{re.escape(stops)}$", text, flags=re.M), text
     assert main(["solve", str(path), "--energy", "linear"]) == 2
     assert "--energy" in capsys.readouterr().err
     assert main(["solve", str(tmp_path / "missing.json")]) == 2
