@@ -162,11 +162,14 @@ def solve_exact(problem: Problem, time_limit_s: float = 60.0, warm_start=None,
     sorties = sum(len(t.candidates) for t in types)
     if remaining > 0 and not closed and not (use_dp and method == "dp") and \
             BUILD_S_PER_SORTIE * sorties > 0.5 * remaining:
-        # the model would not be built in time: the heuristic plans in the time left, the bound stays
+        # the model would not be built in time: the truck-work relaxation bounds (a quarter of the time
+        # left) and the heuristic plans (the rest)
         say(f"CP-SAT: {sorties} candidate sorties take about {BUILD_S_PER_SORTIE * sorties:.0f} s to model, "
-            f"more than half of the {remaining:.1f} s left; the heuristic plans instead")
+            f"more than half of the {remaining:.1f} s left; the relaxation bounds and the heuristic plans instead")
+        from truckdrone.routing.fstsp.bound import truck_work_bound
         from truckdrone.routing.fstsp.solver import solve as heuristic
 
+        bound = max(bound, truck_work_bound(problem, 0.25 * remaining).bound_s)
         clock = MaxRuntime(max(deadline - time.perf_counter(), 0.05))
         found = heuristic(problem, stop=clock if stop is None else MultipleCriteria([clock, stop]), seed=seed,
                           initial=best_sol)

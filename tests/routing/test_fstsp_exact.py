@@ -222,5 +222,6 @@ def test_a_model_too_large_for_the_time_left_is_not_built(monkeypatch):
     monkeypatch.setattr(exact, "BUILD_S_PER_SORTIE", 1e3)
     result = solve_exact(problem, time_limit_s=2.0, log=said.append)
     assert not built and any("the heuristic plans instead" in line for line in said)
+    assert 0 < result.bound_s <= result.objective_s
     assert result.status == "feasible" and evaluate(problem, result.solution).feasible
     assert result.objective_s <= evaluate(problem, Solution(truck_only_tour(problem))).makespan_s + 1e-9
