@@ -3,12 +3,19 @@
 from __future__ import annotations
 
 from concurrent.futures import ProcessPoolExecutor
-from typing import Callable, Sequence
+from typing import Callable, Iterator, Sequence
+
+
+def iter_jobs(fn: Callable, jobs: Sequence, workers: int) -> Iterator:
+    """``fn`` over ``jobs`` on ``workers`` processes (one: in this process), results in job order as they come."""
+    if workers > 1:
+        with ProcessPoolExecutor(workers) as pool:
+            yield from pool.map(fn, jobs)
+        return
+    for job in jobs:
+        yield fn(job)
 
 
 def map_jobs(fn: Callable, jobs: Sequence, workers: int) -> list:
     """``fn`` over ``jobs`` in order, on ``workers`` processes (one: in this process)."""
-    if workers > 1:
-        with ProcessPoolExecutor(workers) as pool:
-            return list(pool.map(fn, jobs))
-    return [fn(j) for j in jobs]
+    return list(iter_jobs(fn, jobs, workers))

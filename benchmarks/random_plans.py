@@ -43,7 +43,7 @@ import pandas as pd
 
 from truckdrone.benchmarks.data import add_data_argument
 from truckdrone.benchmarks.index import write_index
-from truckdrone.benchmarks.jobs import map_jobs
+from truckdrone.benchmarks.jobs import iter_jobs
 from truckdrone.energy.errors import InputError
 from truckdrone.instances import read_solution, write_solution
 from truckdrone.instances.atomic import write_text_atomic
@@ -175,14 +175,21 @@ def summary(frame: pd.DataFrame) -> str:
     return "\n".join(lines) + "\n"
 
 
+PROGRESS_S = 5.0
+"""Seconds between progress lines on stderr."""
+
+
 def run(runs: int, workers: int, out: Path, first: int = 0) -> pd.DataFrame:
-    rows = []
-    step = max(1, min(500, runs // 20 or 1))
-    for start in range(first, first + runs, step):
-        rows += map_jobs(one_run, list(range(start, min(start + step, first + runs))), workers)
-        bad = sum(r["outcome"] in ("violation", "mismatch", "lost output", "traceback") for r in rows)
-        print(f"[{len(rows)}/{runs}] {bad} violations, mismatches, lost outputs or tracebacks so far",
-              file=sys.stderr, flush=True)
+    rows, bad = [], 0
+    started = shown = time.perf_counter()
+    for row in iter_jobs(one_run, range(first, first + runs), workers):
+        rows.append(row)
+        bad += row["outcome"] in ("violation", "mismatch", "lost output", "traceback")
+        now = time.perf_counter()
+        if now - shown >= PROGRESS_S or len(rows) == runs:
+            shown = now
+            print(f"[{now - started:7.1f} s] {len(rows)}/{runs} runs, {bad} violations, mismatches, lost outputs "
+                  "or tracebacks so far", file=sys.stderr, flush=True)
     frame = pd.DataFrame(rows)
     out.mkdir(parents=True, exist_ok=True)
     write_text_atomic(out / "random_plans.csv", frame.to_csv(index=False))
