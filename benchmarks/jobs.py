@@ -2,8 +2,13 @@
 
 from __future__ import annotations
 
+import sys
+import time
 from concurrent.futures import ProcessPoolExecutor
 from typing import Callable, Iterator, Sequence
+
+PROGRESS_S = 5.0
+"""Seconds between progress lines on stderr."""
 
 
 def iter_jobs(fn: Callable, jobs: Sequence, workers: int) -> Iterator:
@@ -16,6 +21,17 @@ def iter_jobs(fn: Callable, jobs: Sequence, workers: int) -> Iterator:
         yield fn(job)
 
 
-def map_jobs(fn: Callable, jobs: Sequence, workers: int) -> list:
-    """``fn`` over ``jobs`` in order, on ``workers`` processes (one: in this process)."""
-    return list(iter_jobs(fn, jobs, workers))
+def map_jobs(fn: Callable, jobs: Sequence, workers: int, desc: str | None = None) -> list:
+    """``fn`` over ``jobs`` in order, on ``workers`` processes (one: in this process).
+
+    With ``desc``, a line ``[elapsed] desc: k/N runs`` on stderr every :data:`PROGRESS_S` seconds and at the end.
+    """
+    out = []
+    started = shown = time.perf_counter()
+    for result in iter_jobs(fn, jobs, workers):
+        out.append(result)
+        now = time.perf_counter()
+        if desc is not None and (now - shown >= PROGRESS_S or len(out) == len(jobs)):
+            shown = now
+            print(f"[{now - started:7.1f} s] {desc}: {len(out)}/{len(jobs)} runs", file=sys.stderr, flush=True)
+    return out

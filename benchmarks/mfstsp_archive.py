@@ -155,7 +155,7 @@ def run(sizes=(8, 10, 25, 50, 100), vehicles=(101, 102, 103, 104), uavs=(1, 2, 3
             for v in vehicles:
                 for k in uavs:
                     jobs.append((folder, size, v, k, limit, seed, archive, bound_time_limit_s))
-    runs = map_jobs(_solve_one, jobs, workers)
+    runs = map_jobs(_solve_one, jobs, workers, desc="mfstsp-archive")
     if out is not None:
         write(runs, Path(out))
     return runs

@@ -136,7 +136,7 @@ def run(sizes=(10, 25, 50, 100), vehicles=(101, 102, 103, 104), uavs=(1, 2, 3, 4
                 for k in uavs:
                     for policy in policies:
                         jobs.append((f, size, v, k, policy, limit, seed, archive))
-    runs = map_jobs(_solve_one, jobs, workers)
+    runs = map_jobs(_solve_one, jobs, workers, desc="mfstsp-vds")
     if out is not None:
         write(runs, Path(out))
     return runs

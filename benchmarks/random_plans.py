@@ -43,7 +43,7 @@ import pandas as pd
 
 from truckdrone.benchmarks.data import add_data_argument
 from truckdrone.benchmarks.index import write_index
-from truckdrone.benchmarks.jobs import iter_jobs
+from truckdrone.benchmarks.jobs import PROGRESS_S, iter_jobs
 from truckdrone.energy.errors import InputError
 from truckdrone.instances import read_solution, write_solution
 from truckdrone.instances.atomic import write_text_atomic
@@ -173,10 +173,6 @@ def summary(frame: pd.DataFrame) -> str:
         lines += ["", "Refused (input errors), by message:"]
         lines += [f"* {n} × {msg}" for msg, n in refused.items()]
     return "\n".join(lines) + "\n"
-
-
-PROGRESS_S = 5.0
-"""Seconds between progress lines on stderr."""
 
 
 def run(runs: int, workers: int, out: Path, first: int = 0) -> pd.DataFrame:

@@ -52,6 +52,8 @@ def _plan_rows(folder: Path, vehicle: int, uavs: int, models, time_limit_s: floa
         for policy in POLICIES:
             problem = problems[m].with_speed_policy(policy)
             res = solve(problem, stop=MaxRuntime(time_limit_s), seed=seed)
+            print(f"speed-models: {folder.name} {vehicle}/{uavs} {m} {policy}: {res.objective_s:.2f} s "
+                  f"({res.status})", file=sys.stderr, flush=True)
             ev = res.evaluation
             sorties = ev.schedule.sorties if ev is not None and ev.schedule is not None else ()
             plans.append({"problem": folder.name, "vehicle": vehicle, "uavs": uavs, "model": m, "policy": policy,
