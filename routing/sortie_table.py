@@ -16,8 +16,8 @@ from truckdrone.energy.errors import InputError
 from truckdrone.energy.models.base import EnergyModel
 from truckdrone.energy.specs import Battery
 from truckdrone.routing.problem import DroneType, Problem
-from truckdrone.routing.sorties import endurance_s, flight_time_s, leg_energy_j
-from truckdrone.routing.speeds import SortieSpeeds, policy_speeds
+from truckdrone.routing.sorties import endurance_s, flight_time_s, leg_flights
+from truckdrone.routing.speeds import SortieSpeeds, leg_speeds, policy_speeds
 
 _CHUNK = 200_000
 """Sorties per frontier computation (bounds its memory to some hundred MB)."""
@@ -128,7 +128,8 @@ class SortieTable:
     def _separable(self) -> bool:
         """Whether End(i, j, k) follows from the energies of the two legs (:meth:`_leg_windows`).
 
-        So it does for tabulated leg times, a model whose power is a function
+        So it does for legs flown at tabulated times or at a fixed policy's speeds (which depend on the
+        leg's payload only), a model whose power is a function
         of each segment's state (the base class's ``segment_power_w``,
         ``hover_power_w`` and ``max_duration_s``) and an energy-budget battery
         (:class:`energy.specs.Battery`); a SoC-aware battery depends on the
@@ -136,7 +137,7 @@ class SortieTable:
         """
         base = EnergyModel
         model = type(self.dtype.model)
-        return (self.dtype.speeds is None and type(self.dtype.battery) is Battery
+        return (not self._chosen and type(self.dtype.battery) is Battery
                 and all(getattr(model, m) is getattr(base, m) for m in ("segment_power_w", "hover_power_w",
                                                                           "max_duration_s", "profile_energy_j")))
 
@@ -153,13 +154,13 @@ class SortieTable:
         problem, dtype = self.problem, self.dtype
         n = end.shape[0]
         frm, to = (a.ravel() for a in np.meshgrid(np.arange(n), np.arange(n), indexing="ij"))
-        e_out = leg_energy_j(dtype, frm, to, problem.parcel_kg[to]).reshape(n, n)
-        e_back = leg_energy_j(dtype, frm, to, np.zeros(frm.size)).reshape(n, n)
-        legs = np.asarray(dtype.time_s, dtype=float)
+        loaded, empty = problem.parcel_kg[to], np.zeros(frm.size)
+        e_out, t_out = (x.reshape(n, n) for x in leg_flights(dtype, frm, to, loaded, leg_speeds(dtype, loaded)))
+        e_back, t_back = (x.reshape(n, n) for x in leg_flights(dtype, frm, to, empty, leg_speeds(dtype, empty)))
         hover = dtype.model.hover_power_w(0.0)
         ones = np.ones(1)
         for i in range(n - 1):
-            flight[i] = legs[i][:, None] + float(dtype.service_time_s) + legs
+            flight[i] = t_out[i][:, None] + float(dtype.service_time_s) + t_back
             used = e_out[i][:, None] + e_back
             end[i] = flight[i] + dtype.battery.reserve_time_s(used[..., None], ones, hover)
 

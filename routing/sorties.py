@@ -46,12 +46,14 @@ def _leg_arrays(dtype: DroneType, frm: np.ndarray, to: np.ndarray, payload: np.n
     return kind, duration, ground, vertical, load
 
 
-def leg_energy_j(dtype: DroneType, frm: np.ndarray, to: np.ndarray, payload: np.ndarray) -> np.ndarray:
-    """Energy of each leg frm → to (take-off, cruise at the tabulated speed, landing) with ``payload`` [kg] on board [J]."""
-    kind, duration, ground, vertical, load = _leg_arrays(dtype, frm, to, payload)
+def leg_flights(dtype: DroneType, frm: np.ndarray, to: np.ndarray, payload: np.ndarray,
+                speed=None) -> tuple[np.ndarray, np.ndarray]:
+    """Energy [J] and duration [s] of each leg frm → to (take-off, cruise, landing) with ``payload`` [kg]
+    on board; ``speed`` [m/s] replaces the tabulated cruise speed where given (as in :func:`_leg_arrays`)."""
+    kind, duration, ground, vertical, load = _leg_arrays(dtype, frm, to, payload, speed)
     profile = FlightProfile(kind=np.ascontiguousarray(kind), duration_s=duration, ground_speed_m_s=ground,
                             vertical_speed_m_s=vertical, payload_kg=load)
-    return dtype.model.profile_energy_j(profile)
+    return dtype.model.profile_energy_j(profile), duration.sum(axis=-1)
 
 
 def leg_payloads(problem: Problem, stops: Sequence[np.ndarray]) -> np.ndarray:

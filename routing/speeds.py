@@ -56,10 +56,16 @@ def policy_speeds(problem: Problem, dtype: DroneType, stops: Sequence) -> np.nda
     ``maximum``: the type's maximum speed; ``maximum-range``: the speed of least
     energy per metre for the leg's payload, within the bounds.
     """
+    return leg_speeds(dtype, leg_payloads(problem, stops))
+
+
+def leg_speeds(dtype: DroneType, payloads_kg: np.ndarray) -> np.ndarray | None:
+    """Cruise speed [m/s] of legs carrying ``payloads_kg`` under the type's fixed policy; None under a
+    chosen one (:func:`policy_speeds`)."""
     sp = dtype.speeds
-    payloads = leg_payloads(problem, stops)
     if sp is None or sp.policy in ("variable", "endurance"):
         return None
+    payloads = np.asarray(payloads_kg, dtype=float)
     if sp.policy == "maximum":
         return np.full(payloads.shape, sp.max_m_s)
     keys, idx = _payload_keys(payloads)

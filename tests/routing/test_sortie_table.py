@@ -59,3 +59,16 @@ def test_a_soc_aware_battery_takes_the_general_path():
     assert not SortieTable(problem, lipo)._separable
     limit = generate(6, seed=1, energy="fixed-range", energy_params={"range_m": 5000.0}).carried[0].type
     assert not SortieTable(generate(6, seed=1), limit)._separable
+
+
+@pytest.mark.parametrize("policy", ["maximum", "maximum-range"])
+@pytest.mark.parametrize("energy", ["mfstsp-nonlinear", "r3", "ld"])
+def test_fixed_speed_policies_price_legs_too(policy, energy):
+    """Raj & Murray's drones at their maximum or maximum-range speeds: a leg's speed depends on its payload only."""
+    from truckdrone.benchmarks.data import sample_root
+    from truckdrone.instances.mfstsp_vds import read_problem
+
+    folder = next(p for p in (sample_root() / "mfstsp_vds" / "Problems").iterdir() if p.is_dir())
+    problem = read_problem(folder, 103, 1, speeds=policy, energy=energy)
+    dtype = problem.carried[0].type
+    _same(SortieTable(problem, dtype), WholeProfiles(problem, dtype))
