@@ -190,7 +190,7 @@ def _report(results: pd.DataFrame, path: Path) -> None:
              "|---|---|---|---|---|---|---|---|"]
     for r in results.to_dict("records"):
         limit = "" if pd.isna(r["limit_s"]) else f"{r['limit_s']:g}"
-        said = r["status"] if r["kind"] == "limit" else str(r["error"]).replace("|", "\\|")
+        said = r["status"] if r["kind"] == "limit" else ("" if pd.isna(r["error"]) else str(r["error"]).replace("|", "\\|"))
         lines.append(f"| {r['case_id']} | {r['kind']} | {limit} | {r['wall_s']:.2f} | {r['bound_s']:.1f} | "
                      f"{'yes' if r['ok'] else '**no**'} | {r['peak_mib']:.0f} | {said} |")
     write_text_atomic(path, "\n".join(lines) + "\n")
