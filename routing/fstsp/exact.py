@@ -160,8 +160,8 @@ def solve_exact(problem: Problem, time_limit_s: float = 60.0, warm_start=None,
                 f"dynamic programme: plan re-timed at {best_eval.makespan_s:.6f} s, not {found[1]:.6f} s")
     remaining = deadline - time.perf_counter()
     sorties = sum(len(t.candidates) for t in types)
-    if remaining > 0 and not closed and not (use_dp and method == "dp") and \
-            BUILD_S_PER_SORTIE * sorties > 0.5 * remaining:
+    searching = remaining > 0 and not closed and not (use_dp and method == "dp")
+    if searching and BUILD_S_PER_SORTIE * sorties > 0.5 * remaining:
         # the model would not be built in time: the truck-work relaxation bounds (a quarter of the time
         # left) and the heuristic plans (the rest)
         say(f"CP-SAT: {sorties} candidate sorties take about {BUILD_S_PER_SORTIE * sorties:.0f} s to model, "
@@ -174,7 +174,7 @@ def solve_exact(problem: Problem, time_limit_s: float = 60.0, warm_start=None,
         found = heuristic(problem, stop=clock if stop is None else MultipleCriteria([clock, stop]), seed=seed,
                           initial=best_sol)
         offer(found.solution, "heuristic")
-    elif remaining > 0 and not closed and not (use_dp and method == "dp"):
+    elif searching:
         model = exact_model.build(problem, types, best_eval.makespan_s, scale)
         _hint(model, best_sol, best_eval)
         solver = cp_model.CpSolver()

@@ -121,8 +121,12 @@ def solve_pool(problem: MultiTripProblem, pool: TripPool, time_limit_s: float, s
     starts, ends, intervals = [], [], []
     building = t_start + BUILD_SHARE * time_limit_s
     unbuilt = PoolSolution(None, False, False, None, ())      # no time left to solve what is built
+
+    def late() -> bool:
+        return time.perf_counter() > building or stopped(stop)
+
     for t in range(n):
-        if t % 1000 == 999 and (time.perf_counter() > building or stopped(stop)):
+        if t % 1000 == 999 and late():
             return unbuilt
         s = model.new_int_var(0, max(lst[t], 0), f"s{t}")
         tk = turn[cls_of[t]]
@@ -147,7 +151,7 @@ def solve_pool(problem: MultiTripProblem, pool: TripPool, time_limit_s: float, s
     other = alternative.build(model, cmax, TIME_SCALE) if alternative is not None else {}
     for c in sorted(set(covered) | set(other)):
         model.add_exactly_one([x[t] for t in by_customer.get(c, [])] + ([other[c]] if c in other else []))
-    if time.perf_counter() > building:
+    if late():
         return unbuilt
     timed = any(rel[t] > dur[t] for t in range(n)) or any(lst[t] < ub for t in range(n))
     y_vars: dict = {}
@@ -155,7 +159,7 @@ def solve_pool(problem: MultiTripProblem, pool: TripPool, time_limit_s: float, s
             if not timed else None for k in range(len(problem.fleet))]
     for t in range(n):
         model.add(cmax >= ends[t]).only_enforce_if(x[t])
-    if time.perf_counter() > building:
+    if late():
         return unbuilt
     # every customer's trip ends no earlier than max(D, M) of the best trip serving it
     earliest_end = [min(max(dur[t], rel[t]) for t in by_customer[c]) for c in covered if c not in other]
@@ -175,7 +179,7 @@ def solve_pool(problem: MultiTripProblem, pool: TripPool, time_limit_s: float, s
                 model.add(u >= 1).only_enforce_if(x[t])
         else:
             model.add(u == 0)
-    if time.perf_counter() > building:
+    if late():
         return unbuilt
     exprs = _objectives(problem, pool, x, dur, cmax, used)
     solver = cp_model.CpSolver()
