@@ -74,3 +74,26 @@ def test_a_signal_stops_the_multi_trip_solvers_at_once(tmp_path, method, n):
     written = json.loads(out.read_text())
     assert sorted(c for t in written["trips"] for c in t["customers"]) == list(range(1, n + 1))
 
+
+
+def test_a_second_signal_aborts_at_once(monkeypatch, capsys):
+    """The first signal sets the interrupt; a second, once the first was seen, ends the process with 130."""
+    import time
+
+    from truckdrone.cli import signals
+    from truckdrone.routing.stop import Interrupt
+
+    exits = []
+    monkeypatch.setattr(signals.os, "_exit", exits.append)
+    interrupt = Interrupt()
+    with signals.catch_stop_signals(interrupt, notice=False):
+        os.kill(os.getpid(), signal.SIGINT)
+        deadline = time.monotonic() + 10
+        while not interrupt.is_set and time.monotonic() < deadline:
+            time.sleep(0.01)
+        assert interrupt.is_set and interrupt.signal == signal.SIGINT and not exits
+        os.kill(os.getpid(), signal.SIGINT)
+        while not exits and time.monotonic() < deadline:
+            time.sleep(0.01)
+    assert exits == [130]
+    assert "error: aborted (SIGINT)" in capsys.readouterr().err
