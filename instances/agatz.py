@@ -10,7 +10,9 @@ Format (``docs/formats.md`` §"Agatz TSP-D files"):
   may span lines): the truck's cost factor per unit of Euclidean distance, the
   drone's, the number of nodes n (depot included), then ``x y name`` for each
   node, the depot first.  Lines ``#MAXFLY d`` (the most the drone may fly in
-  one operation, both legs together; ``Infinity`` for no limit) and
+  one operation, both legs together, as flying time: the drone's cost factor
+  times the distance flown, which is how Agatz et al.'s code compares it;
+  ``Infinity`` for no limit) and
   ``#NOVISIT i`` (node i may not be served by the drone) may follow;
 * a **solution** file holds the number of operations, then one operation per
   line: ``start end fly k i₁ … i_k``, the truck going from ``start`` through
@@ -26,7 +28,7 @@ so the truck takes factor × distance seconds on an arc and the drone its own
 factor × distance.  The :class:`Problem` has the end-depot copy n (see
 :mod:`routing.problem`), no launch, recovery or service times, the TSP-D rules
 (:meth:`Rules.tspd`) and the energy model ``unlimited``, or ``fixed-range``
-with the ``#MAXFLY`` distance.
+with ``range_m`` = ``#MAXFLY`` / drone factor.
 """
 
 from __future__ import annotations
@@ -68,8 +70,10 @@ class AgatzInstance:
         Coordinates [m], the depot first.
     names : tuple of str
         Node names of the file (``depot``, ``loc1`` …).
-    max_fly_m : float
-        Most the drone flies in one operation, both legs together [m]; ``inf`` for no limit.
+    max_fly_s : float
+        Most the drone flies in one operation, both legs together, as flying
+        time [s] (the ``#MAXFLY`` value); ``inf`` for no limit.  The files set
+        it to a percentage of the longest drone flight time between two nodes.
     no_visit : tuple of int
         Nodes the drone may not serve, in file order.
     """
@@ -79,7 +83,7 @@ class AgatzInstance:
     drone_factor_s_m: float
     xy_m: np.ndarray
     names: tuple[str, ...]
-    max_fly_m: float = math.inf
+    max_fly_s: float = math.inf
     no_visit: tuple[int, ...] = ()
 
     @property
@@ -159,12 +163,12 @@ def read_instance(path) -> AgatzInstance:
             f = text.split()
             if f[0] == "#MAXFLY":
                 if len(f) != 2:
-                    raise FormatError(path, "expected '#MAXFLY <distance>'", no, "MAXFLY")
+                    raise FormatError(path, "expected '#MAXFLY <flying time>'", no, "MAXFLY")
                 if max_fly_line is not None:
                     raise FormatError(path, f"second #MAXFLY line (the first is line {max_fly_line})", no, "MAXFLY")
                 max_fly, max_fly_line = parse_number(path, no, "MAXFLY", f[1], allow_infinity=True), no
                 if not max_fly > 0:
-                    raise FormatError(path, f"the flying distance limit must be positive, got {f[1]}", no, "MAXFLY")
+                    raise FormatError(path, f"the flying time limit must be positive, got {f[1]}", no, "MAXFLY")
             elif f[0] == "#NOVISIT":
                 if len(f) != 2:
                     raise FormatError(path, "expected '#NOVISIT <node>'", no, "NOVISIT")
@@ -207,7 +211,7 @@ def read_instance(path) -> AgatzInstance:
             raise FormatError(path, f"node {node} is listed twice", no, "NOVISIT")
         seen.add(node)
     return AgatzInstance(name=path.stem, truck_factor_s_m=truck, drone_factor_s_m=drone,
-                         xy_m=np.array(xy, dtype=float), names=tuple(names), max_fly_m=max_fly,
+                         xy_m=np.array(xy, dtype=float), names=tuple(names), max_fly_s=max_fly,
                          no_visit=tuple(node for _, node in no_visit))
 
 
@@ -225,9 +229,9 @@ def write_instance(instance: AgatzInstance, path) -> Path:
         if not name or any(ch.isspace() for ch in name) or "/*" in name:
             raise InputError(f"node {i}: name {name!r} must be one word without '/*'")
         lines.append(f"{float(x)!r} {float(y)!r} {name}")
-    if math.isfinite(instance.max_fly_m) or instance.no_visit:
+    if math.isfinite(instance.max_fly_s) or instance.no_visit:
         lines.append("")
-        lines.append(f"#MAXFLY {'Infinity' if math.isinf(instance.max_fly_m) else repr(float(instance.max_fly_m))}")
+        lines.append(f"#MAXFLY {'Infinity' if math.isinf(instance.max_fly_s) else repr(float(instance.max_fly_s))}")
         lines.extend(f"#NOVISIT {i}" for i in instance.no_visit)
     write_text_atomic(path, "\n".join(lines) + "\n")
     return path
@@ -244,7 +248,8 @@ def to_problem(instance: AgatzInstance, n_drones: int = 1, energy: str | None = 
         Drones on the truck (Agatz et al. have one).
     energy : str, optional
         Energy model name; default ``fixed-range`` with ``range_m`` the
-        ``#MAXFLY`` distance, or ``unlimited`` when the instance has no limit.
+        distance the drone covers in the ``#MAXFLY`` time (``max_fly_s`` /
+        ``drone_factor_s_m``), or ``unlimited`` when the instance has no limit.
     energy_params : dict, optional
         Parameters of that model.
     """
@@ -255,9 +260,9 @@ def to_problem(instance: AgatzInstance, n_drones: int = 1, energy: str | None = 
     dist = np.hypot(xy[:, None, 0] - xy[None, :, 0], xy[:, None, 1] - xy[None, :, 1])
     params = dict(energy_params or {})
     if energy is None:
-        energy = "fixed-range" if math.isfinite(instance.max_fly_m) else "unlimited"
-    if energy == "fixed-range" and math.isfinite(instance.max_fly_m):
-        params.setdefault("range_m", float(instance.max_fly_m))
+        energy = "fixed-range" if math.isfinite(instance.max_fly_s) else "unlimited"
+    if energy == "fixed-range" and math.isfinite(instance.max_fly_s):
+        params.setdefault("range_m", float(instance.max_fly_s / instance.drone_factor_s_m))
     drone = Drone(name=f"agatz-{instance.name}", body_mass_kg=1.0, cruise_speed_m_s=1.0 / instance.drone_factor_s_m,
                   cruise_altitude_m=0.0)
     model = make_model(energy, drone, Environment(), params)
@@ -451,7 +456,7 @@ def expand(instance: AgatzInstance, record: AgatzSolution) -> tuple[AgatzInstanc
     no_visit = set(instance.no_visit)
     expanded = AgatzInstance(name=f"{instance.name}-expanded", truck_factor_s_m=instance.truck_factor_s_m,
                              drone_factor_s_m=instance.drone_factor_s_m, xy_m=instance.xy_m[list(original)],
-                             names=tuple(instance.names[i] for i in original), max_fly_m=instance.max_fly_m,
+                             names=tuple(instance.names[i] for i in original), max_fly_s=instance.max_fly_s,
                              no_visit=tuple(i for i, x in enumerate(original) if i > 0 and x in no_visit))
     sorties = tuple(Sortie(1, node(i), (len(record.visits) - 1 + q,), node(k))
                     for q, (i, _, k) in enumerate(record.sorties))

@@ -44,7 +44,7 @@ def test_reads_factors_nodes_and_comments(tmp_path):
     inst = agatz.read_instance(_write(tmp_path, INSTANCE))
     assert (inst.truck_factor_s_m, inst.drone_factor_s_m, inst.n_nodes) == (1.0, 0.5, 4)
     assert inst.names == ("depot", "loc1", "loc2", "loc3")
-    assert math.isinf(inst.max_fly_m) and inst.no_visit == ()
+    assert math.isinf(inst.max_fly_s) and inst.no_visit == ()
     problem = agatz.to_problem(inst)
     assert problem.end_depot == 4 and problem.rules.name == "tspd"
     assert problem.truck_time_s[0, 1] == pytest.approx(50.0)
@@ -65,12 +65,13 @@ def test_hand_checked_plan_with_round_trip(tmp_path):
     assert ev.makespan_s == pytest.approx(leg1 + trip + 60.0)
 
 
-def test_maxfly_limits_both_legs_of_an_operation(tmp_path):
-    text = INSTANCE + "#MAXFLY 100.0\n#NOVISIT 2\n"
+def test_maxfly_is_flying_time_over_both_legs_of_an_operation(tmp_path):
+    text = INSTANCE + "#MAXFLY 50.0\n#NOVISIT 2\n"        # 50 s at 0.5 s/m: 100 m
     inst = agatz.read_instance(_write(tmp_path, text))
-    assert inst.max_fly_m == 100.0 and inst.no_visit == (2,)
+    assert inst.max_fly_s == 50.0 and inst.no_visit == (2,)
     problem = agatz.to_problem(inst)
     assert problem.uavs[0].type.model.name == "fixed-range"
+    assert problem.uavs[0].type.model.range_m_limit == 100.0
     assert not problem.drone_eligible[2]
     ok = evaluate(problem, Solution((0, 2, 3, 4), (Sortie(1, 0, (1,), 2),)))   # 50 + 50 m
     assert ok.feasible, ok.violations
@@ -82,7 +83,7 @@ def test_maxfly_limits_both_legs_of_an_operation(tmp_path):
 
 def test_maxfly_infinity_is_unlimited(tmp_path):
     inst = agatz.read_instance(_write(tmp_path, INSTANCE + "#MAXFLY Infinity\n#NOVISIT 1\n"))
-    assert math.isinf(inst.max_fly_m) and inst.no_visit == (1,)
+    assert math.isinf(inst.max_fly_s) and inst.no_visit == (1,)
     assert agatz.to_problem(inst).uavs[0].type.model.name == "unlimited"
 
 
@@ -94,7 +95,7 @@ def test_k_drones(tmp_path):
 BAD_FILES = [
     ("instance_short.txt", 8, "node 2", "3 nodes announced but the file ends after 2 complete 'x y name' entries"),
     ("instance_bad_y.txt", 5, "y of node 1", "'abc' is not a number"),
-    ("instance_bad_maxfly.txt", 7, "MAXFLY", "expected '#MAXFLY <distance>'"),
+    ("instance_bad_maxfly.txt", 7, "MAXFLY", "expected '#MAXFLY <flying time>'"),
     ("instance_bad_novisit.txt", 7, "NOVISIT", "3 is not a customer (1..2)"),
     ("instance_unclosed_comment.txt", 2, None, "comment opened with '/*' is never closed with '*/'"),
     ("instance_bad_drone_factor.txt", 2, "drone factor", "must be a positive finite number, got -0.5"),
@@ -176,7 +177,7 @@ def test_instance_round_trip(tmp_path_factory, inst):
     assert (back.truck_factor_s_m, back.drone_factor_s_m, back.names) == \
         (inst.truck_factor_s_m, inst.drone_factor_s_m, inst.names)
     assert np.array_equal(back.xy_m, inst.xy_m)
-    assert back.max_fly_m == inst.max_fly_m and back.no_visit == inst.no_visit
+    assert back.max_fly_s == inst.max_fly_s and back.no_visit == inst.no_visit
 
 
 @st.composite
@@ -313,3 +314,23 @@ def test_round_trips_survive_our_json_solution_files(tmp_path):
     with pytest.raises(SolutionError, match=r"recovered at its launch node 2, which rules mfstsp do not allow"):
         json_solution.read_solution(path, problem.with_rules(replace(problem.rules, name="mfstsp",
                                                                      allow_return_to_launch=False)))
+
+
+def test_maxradius_files_set_maxfly_as_a_share_of_the_longest_drone_flight():
+    """`maxradius-P`: #MAXFLY = P % of the longest drone flight time between two nodes, so it is a time.
+
+    Read as a distance it would be twice as strict at α = 2, three times at α = 3.  At P = 200 no
+    operation can exceed the limit (two legs of at most the longest pair), and the files say Infinity."""
+    files = sorted(shared_path("data", "agatz_tspd", "restricted", "maxradius").glob("*.txt"))
+    assert len(files) >= 300
+    for path in files:
+        inst = agatz.read_instance(path)
+        share = int(path.stem.rsplit("-", 1)[1]) / 100.0
+        xy = inst.xy_m
+        longest_m = np.hypot(*(xy[:, None, :] - xy[None, :, :]).transpose(2, 0, 1)).max()
+        if share >= 2.0:
+            assert math.isinf(inst.max_fly_s), path.name
+            continue
+        assert inst.max_fly_s == pytest.approx(share * longest_m * inst.drone_factor_s_m, rel=1e-9), path.name
+        problem = agatz.to_problem(inst)
+        assert problem.uavs[0].type.model.range_m_limit == pytest.approx(share * longest_m, rel=1e-9), path.name

@@ -107,7 +107,7 @@ def test_non_finite_numbers_in_every_csv_reader(tmp_path, value):
 
 def test_agatz_maxfly_infinity_still_means_unlimited(tmp_path):
     path = _edited(tmp_path, BAD / "agatz" / "instance_valid.txt", "0.0 20.0 loc3", "0.0 20.0 loc3\n#MAXFLY Infinity")
-    assert math.isinf(agatz.read_instance(path).max_fly_m)
+    assert math.isinf(agatz.read_instance(path).max_fly_s)
 
 
 # --- 4. JSON numbers that overflow to infinity --------------------------------------------------------

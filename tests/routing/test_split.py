@@ -20,10 +20,10 @@ from truckdrone.routing.sortie_table import sortie_table
 from truckdrone.routing.stop import MaxIterations, MaxRuntime
 
 
-def _problem(rng, m, alpha=2.0, max_fly=math.inf, no_visit=(), handling=(0.0, 0.0, 0.0, 0.0), rules=None):
+def _problem(rng, m, alpha=2.0, max_fly_s=math.inf, no_visit=(), handling=(0.0, 0.0, 0.0, 0.0), rules=None):
     """A random Euclidean TSP-D problem with m customers and optional handling and service times [s]."""
     xy = rng.uniform(0, 100, size=(m + 1, 2))
-    inst = AgatzInstance("random", 1.0, 1.0 / alpha, xy, tuple(f"n{i}" for i in range(m + 1)), max_fly, tuple(no_visit))
+    inst = AgatzInstance("random", 1.0, 1.0 / alpha, xy, tuple(f"n{i}" for i in range(m + 1)), max_fly_s, tuple(no_visit))
     p = to_problem(inst)
     s_l, s_r, s_drone, s_truck = handling
     if any(handling):
@@ -60,7 +60,7 @@ def _all_partitions(last):
 CASES = [
     dict(alpha=2.0),
     dict(alpha=1.0),
-    dict(alpha=3.0, max_fly=70.0, no_visit=(2,)),
+    dict(alpha=3.0, max_fly_s=70.0 / 3.0, no_visit=(2,)),   # 70 m
     dict(alpha=2.0, handling=(3.0, 5.0, 7.0, 4.0), rules=Rules()),
     dict(alpha=2.0, handling=(3.0, 5.0, 0.0, 2.0), rules=Rules(drone_departs_at="launch_start",
                                                                depot_launch_time_s=0.0)),
@@ -146,7 +146,7 @@ def test_search_reaches_the_dp_optimum_of_an_agatz_file():
 
 def test_search_plan_passes_the_evaluator_under_a_range_limit():
     rng = np.random.default_rng(2)
-    p = _problem(rng, 40, alpha=2.0, max_fly=60.0, no_visit=(1, 5, 9))
+    p = _problem(rng, 40, alpha=2.0, max_fly_s=30.0, no_visit=(1, 5, 9))   # 60 m at 0.5 s/m
     res = solve_tspd(p, MaxIterations(5), seed=0)
     assert res.evaluation.feasible and res.status == "feasible"
     assert res.objective_s == pytest.approx(evaluate(p, res.solution).makespan_s)
