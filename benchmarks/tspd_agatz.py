@@ -99,8 +99,9 @@ def parse_name(path: Path) -> Case | None:
                 int(m["radius"]) if m["radius"] else None)
 
 
-def cases(folder: Path, sets, alphas, sizes, first: int | None, radius_sizes) -> list[Case]:
-    """Instance files of the chosen cells, lowest-numbered first, at most ``first`` per cell."""
+def cases(folder: Path, sets, alphas, sizes, first: int | None, radius_sizes, radius_factors=None) -> list[Case]:
+    """Instance files of the chosen cells, lowest-numbered first, at most ``first`` per cell; range-limited
+    files of ``radius_sizes`` with a factor in ``radius_factors`` (None: every factor)."""
     found: dict[tuple, list[Case]] = {}
     for s in sets:
         for path in sorted((folder / s).glob("*.txt")):
@@ -109,7 +110,7 @@ def cases(folder: Path, sets, alphas, sizes, first: int | None, radius_sizes) ->
                 found.setdefault((c.set, c.alpha, c.n, None), []).append(c)
     for path in sorted((folder / "restricted" / "maxradius").glob("*.txt")):
         c = parse_name(path)
-        if c and c.n in radius_sizes and c.alpha == 2:
+        if c and c.n in radius_sizes and c.alpha == 2 and (radius_factors is None or c.radius in radius_factors):
             found.setdefault((c.set, c.alpha, c.n, c.radius), []).append(c)
     out = []
     for key in sorted(found, key=lambda k: (k[3] is not None, SETS.index(k[0]), k[1], k[2], k[3] or 0)):
@@ -153,15 +154,15 @@ def read_published(folder: Path) -> dict[tuple[str, int, int], dict]:
 
 
 def run(sizes=SIZES, sets=SETS, alphas=(1, 2, 3), time_limit_s=30.0, out=Path("benchmarks/out/tspd-agatz"),
-        quick=False, data=None, seed=0, first=None, radius_sizes=(50, 75, 100)) -> list[Run]:
+        quick=False, data=None, seed=0, first=None, radius_sizes=(50, 75, 100), radius_factors=None) -> list[Run]:
     """Run every chosen file once (one process at a time), write the CSV, table and plot; return the runs."""
     folder = require("agatz_tspd", data, quick)
     published = read_published(folder)
     if quick:
         sizes, sets, alphas, first, radius_sizes = (50, 100), SETS, (1, 2, 3), 1, (50,)
-    todo = cases(folder, sets, alphas, sizes, first, radius_sizes)
     if quick:
-        todo = [c for c in todo if c.radius is None or c.radius in (10, 40)]
+        radius_factors = (10, 40)
+    todo = cases(folder, sets, alphas, sizes, first, radius_sizes, radius_factors)
     if not todo:
         raise InputError(f"{folder}: no instance file for sizes {list(sizes)} and sets {list(sets)}")
     runs: list[Run] = []
@@ -276,6 +277,8 @@ def main(argv=None) -> int:
     ap.add_argument("--alphas", type=_ints, default=[1, 2, 3], help="drone speed factors")
     ap.add_argument("--radius-sizes", type=_ints, default=[50, 75, 100],
                     help="n values of the limited-range files to run (empty: none)")
+    ap.add_argument("--radius-factors", type=_ints, default=None,
+                    help="range factors (the P of maxradius-P) of the limited-range files to run (default: all)")
     ap.add_argument("--first", type=int, default=None, help="at most this many files per cell, lowest-numbered first")
     ap.add_argument("--time-limit", type=float, default=30.0, help="time limit per run [s], construction included")
     ap.add_argument("--seed", type=int, default=0)
@@ -288,7 +291,8 @@ def main(argv=None) -> int:
         if bad:
             raise InputError(f"--sets: unknown set {bad[0]!r}; choose from {', '.join(SETS)}")
         run(tuple(args.sizes), sets, tuple(args.alphas), args.time_limit, args.out, args.quick, args.data,
-            args.seed, args.first, tuple(args.radius_sizes))
+            args.seed, args.first, tuple(args.radius_sizes),
+            None if args.radius_factors is None else tuple(args.radius_factors))
     except InputError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2

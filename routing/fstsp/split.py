@@ -6,7 +6,11 @@ into consecutive *operations*: a plain truck leg ``t_p → t_{p+1}`` with the
 drone on board, or an operation ``(i, j, k)`` on positions ``i < j < k`` in
 which the drone leaves the truck at ``t_i``, serves ``t_j`` and meets it at
 ``t_k`` while the truck drives ``t_i → … → t_k`` through every other node in
-between, in tour order.  The best cut is a shortest path over positions
+between, in tour order.  Where the rules allow round trips
+(``allow_return_to_launch``, Agatz et al.'s TSP-D), an arc may also begin with
+a *round trip*: the drone serves ``t_{i+1}`` from ``t_i`` and comes back there
+while the truck waits, and the arc goes on from ``t_i`` over ``t_{i+2} … t_k``
+as a truck leg or an operation.  The best cut is a shortest path over positions
 ``0 … m + 1`` (``m`` customers): arc ``(i, k)`` costs the quickest operation
 from ``i`` to ``k``, so one split is a band of arc costs (vectorised) and one
 sweep over positions.
@@ -21,7 +25,12 @@ time at which the truck at a stop has recovered the drone and served the stop
 ``t_k`` skipping ``t_j``, ``flight`` the drone's τ'(t_i, t_j) + σ' + τ'(t_j,
 t_k), ``lag`` the launch time s_L when the drone takes off at the end of its
 launch (else 0), s_L at the depot as the rules say; a truck leg adds its time
-and the service at its end.  The operation must pass the drone's endurance
+and the service at its end.  A round trip from ``t_i`` to ``t_j`` is a block of
+``max(lag(i) + flight(i, j, i), s_L(i)) + s_R`` that starts with the truck's
+service at ``t_i`` (after the drone's recovery there) and ends before the
+drone's next launch and the truck's departure, so it delays the rest of the
+arc by ``max(0, block − σ(t_i))`` (:func:`routing.round_trips.round_trip_s`).
+The operation must pass the drone's endurance
 test under the rules' endurance window (hovering while waiting for the truck
 counted where the window counts it), eligibility (``drone_eligible``, e.g.
 Agatz et al.'s ``#NOVISIT``) and capacity.  This is the least schedule the
@@ -31,8 +40,8 @@ with those operation orders, so ``split(...).cost_s`` equals its makespan.
 Limits.  One carried drone: several drones of one type are split for the
 first one only (with k drones an operation would hold up to k drone nodes
 launched and recovered at its ends, and the arc cost a small assignment of
-those nodes to drones; the state would stay a position).  No round trips (a
-drone returning to the stop it left), no based drones; the rules must hold
+those nodes to drones; the state would stay a position).  At most one round
+trip per stop, to the customer after it in the tour; no based drones; the rules must hold
 the truck at the depot (``require_truck_at_depot``, ``depot_launch_holds_truck``),
 serialise the driver's work (``require_driver``, or no truck service times)
 and not overlap relaunches (``relaunch_overlaps_launch`` with handling times):
@@ -93,7 +102,8 @@ class SplitResult:
     tour : ndarray of int
         The giant tour ``[0, …, c + 1]``.
     operations : tuple of (int, int, int)
-        Positions ``(i, j, k)`` of each drone operation in the tour.
+        Positions ``(i, j, k)`` of each drone operation in the tour, in tour
+        order; ``k == i`` is a round trip from ``t_i`` to ``t_j`` (``j = i + 1``).
     """
 
     cost_s: float
@@ -147,15 +157,44 @@ class Splitter:
         model = dtype.model
         self.range_m = model.range_m_limit if isinstance(model, FixedRange) else None
         self.limitless = isinstance(model, Unlimited)
+        self.round_trips = bool(rules.allow_return_to_launch) and not self._round_trips_dominated()
         # an energy model's endurance windows End(i, j, k) from the sortie table when it is small (one
         # look-up per arc instead of a flight-energy evaluation), else computed per batch of arcs: the
         # dense table costs n³ energy evaluations, most of them of arcs no split ever prices
-        self.end_table = None
+        self.end_table = self.loop_end_table = None
         if not self.limitless and self.range_m is None:
             n = c1 + 1
             if n <= TABLE_MAX_NODES and BYTES_PER_SORTIE * float(n) ** 3 <= memory_budget_bytes():
-                self.end_table = sortie_table(problem, dtype).end
+                table = sortie_table(problem, dtype)
+                self.end_table, self.loop_end_table = table.end, table.loop_end
         self._pair_cache = self._pairs()
+
+    def _round_trips_dominated(self) -> bool:
+        """Whether no round trip can beat the truck serving its customer on the same tour.
+
+        A round trip from t_i to t_{i+1} and the rest of its arc from t_i cost at
+        least the truck leg t_i → t_{i+1} and the same rest from t_{i+1} when the
+        truck and drone times are multiples a ≤ b of one Euclidean distance (so
+        both obey the triangle inequality), the drone is unlimited, launches and
+        recoveries take no time and no truck service exceeds the drone's: the
+        truck's and the drone's paths from t_{i+1} are each at most
+        b · d(t_i, t_{i+1}) longer, and the leg costs a · d + σ ≤ 2 b · d + σ'.
+        Then the round-trip arcs are not priced (Agatz et al.'s α = 1 files).
+        """
+        p = self.problem
+        if not self.limitless or self.s_r > 0 or np.any(self.s_l > 0) or np.any(self.service > self.sigma_drone):
+            return False
+        if p.coordinates is None or p.coordinate_system != "xy":
+            return False
+        xy = np.asarray(p.coordinates, dtype=float)
+        euclid = np.hypot(xy[:, None, 0] - xy[None, :, 0], xy[:, None, 1] - xy[None, :, 1])
+        if not np.allclose(self.dist, euclid, rtol=1e-12, atol=0.0):
+            return False
+        far = euclid > 0
+        if not far.any() or np.any(self.tau[~far] != 0) or np.any(self.fly[~far] != 0):
+            return False
+        a, b = self.tau[far] / euclid[far], self.fly[far] / euclid[far]
+        return bool(np.ptp(a) <= 1e-12 * a.max() and np.ptp(b) <= 1e-12 * b.max() and a.max() <= b.min())
 
     @property
     def compiled(self) -> bool:
@@ -196,7 +235,43 @@ class Splitter:
         return self.band_windows(W, length, with_drone)
 
     def band_windows(self, W: np.ndarray, length: np.ndarray, with_drone: bool = False):
-        """:meth:`band` of windows ``W`` (nodes from each arc's start on) with ``length`` real nodes each."""
+        """:meth:`band` of windows ``W`` (nodes from each arc's start on) with ``length`` real nodes each.
+
+        With round trips, ``drone[r, d] < 0`` marks an arc that begins with the
+        round trip to the window's second node; ``-drone[r, d]`` is then the
+        offset of the operation's drone node, or 1 when the rest is a truck leg.
+        """
+        cost, drone = self._plain_band(W, length)
+        S = self.span
+        if self.round_trips and S >= 2:
+            rest = np.concatenate([W[:, :1], W[:, 2:], np.zeros((W.shape[0], 1), dtype=W.dtype)], axis=1)
+            rest_cost, rest_drone = self._plain_band(rest, np.maximum(length - 1, 1))
+            delay = self._round_trip_delay(W[:, 0], W[:, 1], length)
+            via = delay[:, None] + rest_cost[:, 1:S]
+            better = via < cost[:, 2:]
+            cost[:, 2:] = np.where(better, via, cost[:, 2:])
+            offset = np.where(rest_drone[:, 1:S] > 0, rest_drone[:, 1:S] + 1, 1)
+            drone[:, 2:] = np.where(better, -offset, drone[:, 2:])
+        return (cost, drone) if with_drone else cost
+
+    def _round_trip_delay(self, ti: np.ndarray, tj: np.ndarray, length: np.ndarray) -> np.ndarray:
+        """How long a round trip from ``ti`` to ``tj`` holds the truck past its service at ``ti`` [s]; inf if none."""
+        flight = self.fly[ti, tj] + self.fly[tj, ti] + self.sigma_drone
+        span_s = np.maximum(self.s_l[ti], self.lag[ti] + flight)
+        valid = (length >= 3) & self.servable[tj] & (ti != self.end_depot)
+        if self.range_m is not None:
+            valid &= 2.0 * self.dist[ti, tj] <= self.range_m * (1 + 1e-12)
+        elif not self.limitless:
+            idx = np.nonzero(valid)[0]
+            if self.loop_end_table is not None:
+                end = self.loop_end_table[ti[idx], tj[idx]]
+            else:
+                end = sortie_energy.endurance_s(self.problem, self.dtype, [ti[idx], tj[idx], ti[idx]])
+            valid[idx] = end >= self._used_s(ti[idx], flight[idx], span_s[idx]) - 1e-9
+        return np.where(valid, np.maximum(span_s + self.s_r - self.service[ti], 0.0), np.inf)
+
+    def _plain_band(self, W: np.ndarray, length: np.ndarray):
+        """Arc costs and drone offsets of windows ``W`` without round trips."""
         S = self.span
         N = W.shape[0]
         tau, service = self.tau, self.service
@@ -222,11 +297,10 @@ class Splitter:
             valid &= self._endurance_ok(np.broadcast_to(ti, tj.shape), tj, tk, truck, flight, span_s, valid)
             op = np.where(valid, span_s + (self.s_r + service[tk]), np.inf)
             cost[:, 2:] = np.minimum.reduceat(op, starts, axis=1)
-            if with_drone:
-                for g, s0 in enumerate(starts):
-                    block = op[:, s0:s0 + g + 1]
-                    drone[:, g + 2] = np.where(np.isfinite(cost[:, g + 2]), np.argmin(block, axis=1) + 1, 0)
-        return (cost, drone) if with_drone else cost
+            for g, s0 in enumerate(starts):
+                block = op[:, s0:s0 + g + 1]
+                drone[:, g + 2] = np.where(np.isfinite(cost[:, g + 2]), np.argmin(block, axis=1) + 1, 0)
+        return cost, drone
 
     def _endurance_ok(self, ti, tj, tk, truck, flight, span_s, valid) -> np.ndarray:
         """Whether each operation meets the drone's endurance under the rules' window."""
@@ -242,14 +316,16 @@ class Splitter:
             end = self.end_table[ti[idx], tj[idx], tk[idx]]
         else:
             end = sortie_energy.endurance_s(self.problem, self.dtype, [ti[idx], tj[idx], tk[idx]])
-        if self.window == "takeoff_to_touchdown":
-            used = span_s[idx] - self.lag[ti[idx]]
-        elif self.window == "flight_plus_recovery":
-            used = flight[idx] + self.s_r
-        else:
-            used = np.where(ti[idx] == 0, flight[idx] + self.s_l[0], span_s[idx]) + self.s_r
-        ok[idx] = end >= used - 1e-9
+        ok[idx] = end >= self._used_s(ti[idx], flight[idx], span_s[idx]) - 1e-9
         return ok
+
+    def _used_s(self, ti: np.ndarray, flight: np.ndarray, span_s: np.ndarray) -> np.ndarray:
+        """The time each sortie's endurance window counts [s], from launch node, flight and launch-to-touchdown span."""
+        if self.window == "takeoff_to_touchdown":
+            return span_s - self.lag[ti]
+        if self.window == "flight_plus_recovery":
+            return flight + self.s_r
+        return np.where(ti == 0, flight + self.s_l[0], span_s) + self.s_r
 
     # --- shortest paths ----------------------------------------------------------------------------
     def _forward(self, rows: list, r0: int, f: list, k0: int, k1: int) -> list:
@@ -292,9 +368,13 @@ class Splitter:
         while k > 0:
             src = range(max(k - S, 0), k)
             i = min(src, key=lambda s: f[s] + cost[s, k - s])
-            d = k - i
-            if d >= 2:
-                ops.append((i, i + int(drone[i, d]), k))
+            d, e = k - i, int(drone[i, k - i])
+            if e >= 1 and d >= 2:
+                ops.append((i, i + e, k))
+            elif e < 0:                                # a round trip to t_{i+1}, then the rest of the arc
+                if -e >= 2:
+                    ops.append((i, i - e, k))
+                ops.append((i, i + 1, i))
             k = i
         return tuple(reversed(ops))
 

@@ -11,7 +11,8 @@ are computed in compiled loops (numba) rather than batched numpy
 moves and their order are those of :class:`routing.fstsp.tspd_search._Search`:
 for each of the node's nearest neighbours within ``max_gap`` positions,
 insertion just after it, just before it, a swap with it, and the 2-opt
-reversal between them; each is priced exactly, by recomputing the split's
+reversal between them (arcs with a round trip included where the rules allow
+them); each is priced exactly, by recomputing the split's
 arcs near the change between the old forward and backward labels, and the
 first of the cheapest is returned, which is what the batched pricing picks.
 """
@@ -35,20 +36,64 @@ def arrays(splitter) -> tuple:
     model = splitter.dtype.model
     assert isinstance(model, (Unlimited, FixedRange)) or splitter.end_table is not None
     range_m = np.inf if splitter.range_m is None else float(splitter.range_m)
-    table = splitter.end_table if splitter.end_table is not None else np.full((1, 1, 1), np.inf)
+    tabled = splitter.end_table is not None
+    table = splitter.end_table if tabled else np.full((1, 1, 1), np.inf)
+    loops = splitter.loop_end_table if tabled else np.full((1, 1), np.inf)
     return (np.ascontiguousarray(splitter.tau), np.ascontiguousarray(splitter.service),
             np.ascontiguousarray(splitter.fly), np.ascontiguousarray(splitter.dist),
             np.ascontiguousarray(splitter.s_l), np.ascontiguousarray(splitter.lag), splitter.s_r,
             splitter.sigma_drone, np.ascontiguousarray(splitter.servable), splitter.depot_round_trip,
-            splitter.end_depot, range_m, np.ascontiguousarray(table), splitter.end_table is not None,
-            WINDOWS[splitter.window], splitter.span)
+            splitter.end_depot, range_m, np.ascontiguousarray(table), np.ascontiguousarray(loops), tabled,
+            WINDOWS[splitter.window], splitter.round_trips, splitter.span)
 
 
 @numba.njit(cache=True)
-def _row(w, length, out, legs, tau, service, fly, dist, s_l, lag, s_r, sigma_d, servable, depot_rt, c1, range_m,
-         table, tabled, window, span):
-    """Arc costs ``out[d]`` (d = 1 … span) from the first of the nodes ``w`` (``length`` of them real);
-    ``legs`` is scratch space of span + 1."""
+def _used(ti, flight, span_s, lag, s_l, s_r, window):
+    """The time a sortie's endurance window counts [s] (``Splitter._used_s``)."""
+    if window == 0:
+        return span_s - lag[ti]
+    if window == 1:
+        return flight + s_r
+    return (flight + s_l[0] if ti == 0 else span_s) + s_r
+
+
+@numba.njit(cache=True)
+def _row(w, length, out, scratch, rest, tau, service, fly, dist, s_l, lag, s_r, sigma_d, servable, depot_rt, c1, range_m,
+         table, loops, tabled, window, round_trips, span):
+    """Arc costs ``out[d]`` (d = 1 … span) from the first of the nodes ``w`` (``length`` of them real),
+    round trips included (``Splitter.band_windows``); ``scratch`` (2, span + 1) and ``rest`` (span + 1,
+    integers) are scratch space."""
+    legs = scratch[0]
+    _plain_row(w, length, out, legs, tau, service, fly, dist, s_l, lag, s_r, sigma_d, servable, depot_rt, c1,
+               range_m, table, tabled, window, span)
+    if not round_trips or length < 3 or span < 2:
+        return
+    ti, tj = w[0], w[1]
+    if not servable[tj]:
+        return
+    if range_m < np.inf and 2.0 * dist[ti, tj] > range_m * (1 + 1e-12):
+        return
+    flight = fly[ti, tj] + fly[tj, ti] + sigma_d
+    span_s = max(s_l[ti], lag[ti] + flight)
+    if tabled and loops[ti, tj] < _used(ti, flight, span_s, lag, s_l, s_r, window) - 1e-9:
+        return
+    delay = max(span_s + s_r - service[ti], 0.0)
+    rest_out = scratch[1]
+    rest[0] = ti
+    for x in range(2, length):
+        rest[x - 1] = w[x]
+    _plain_row(rest, length - 1, rest_out, legs, tau, service, fly, dist, s_l, lag, s_r, sigma_d, servable,
+               depot_rt, c1, range_m, table, tabled, window, span)
+    for d in range(2, min(span, length - 1) + 1):
+        v = delay + rest_out[d - 1]
+        if v < out[d]:
+            out[d] = v
+
+
+@numba.njit(cache=True)
+def _plain_row(w, length, out, legs, tau, service, fly, dist, s_l, lag, s_r, sigma_d, servable, depot_rt, c1,
+               range_m, table, tabled, window, span):
+    """Arc costs ``out[d]`` without round trips; ``legs`` is scratch space of span + 1."""
     out[:] = np.inf
     if length < 2:
         return
@@ -74,15 +119,8 @@ def _row(w, length, out, legs, tau, service, fly, dist, s_l, lag, s_r, sigma_d, 
             truck = legs[d] - service[tk] + skip
             flight = fly[ti, tj] + fly[tj, tk] + sigma_d
             span_s = max(s_l[ti] + truck, lag[ti] + flight)
-            if tabled:                               # the energy model's window End(i, j, k)
-                if window == 0:
-                    used = span_s - lag[ti]
-                elif window == 1:
-                    used = flight + s_r
-                else:
-                    used = (flight + s_l[0] if ti == 0 else span_s) + s_r
-                if table[ti, tj, tk] < used - 1e-9:
-                    continue
+            if tabled and table[ti, tj, tk] < _used(ti, flight, span_s, lag, s_l, s_r, window) - 1e-9:
+                continue                             # the energy model's window End(i, j, k)
             op = span_s + s_r + service[tk]
             if op < best:
                 best = op
@@ -90,20 +128,21 @@ def _row(w, length, out, legs, tau, service, fly, dist, s_l, lag, s_r, sigma_d, 
 
 
 @numba.njit(cache=True)
-def labels(tour, tau, service, fly, dist, s_l, lag, s_r, sigma_d, servable, depot_rt, c1, range_m, table, tabled,
-           window, span):
+def labels(tour, tau, service, fly, dist, s_l, lag, s_r, sigma_d, servable, depot_rt, c1, range_m, table, loops,
+           tabled, window, round_trips, span):
     """Forward and backward labels of ``tour`` [s] (:meth:`routing.fstsp.split.Splitter.labels`) and its
     arc costs ``rows[r, d]`` (position r to r + d)."""
     last = len(tour) - 1
     rows = np.empty((last, span + 1))
     w = np.zeros(span + 1, dtype=np.int64)
-    legs = np.empty(span + 1)
+    scratch = np.empty((2, span + 1))
+    rest = np.zeros(span + 1, dtype=np.int64)
     for r in range(last):
         length = min(last - r, span) + 1
         for x in range(length):
             w[x] = tour[r + x]
-        _row(w, length, rows[r], legs, tau, service, fly, dist, s_l, lag, s_r, sigma_d, servable, depot_rt, c1,
-             range_m, table, tabled, window, span)
+        _row(w, length, rows[r], scratch, rest, tau, service, fly, dist, s_l, lag, s_r, sigma_d, servable, depot_rt,
+             c1, range_m, table, loops, tabled, window, round_trips, span)
     forward = np.full(last + 1, np.inf)
     forward[0] = 0.0
     for k in range(1, last + 1):
@@ -126,8 +165,9 @@ def labels(tour, tau, service, fly, dist, s_l, lag, s_r, sigma_d, servable, depo
 
 
 @numba.njit(cache=True)
-def _price(tour, kind, p, x, a, b, forward, backward, old, buf, rows, src, f, w, legs, tau, service, fly, dist,
-           s_l, lag, s_r, sigma_d, servable, depot_rt, c1, range_m, table, tabled, window, span):
+def _price(tour, kind, p, x, a, b, forward, backward, old, buf, rows, src, f, w, scratch, rest, tau, service, fly,
+           dist, s_l, lag, s_r, sigma_d, servable, depot_rt, c1, range_m, table, loops, tabled, window, round_trips,
+           span):
     """Split cost of ``tour`` changed by one move on positions a … b (see :func:`best_move`).
 
     An arc whose nodes all keep their order, shifted by s positions, costs what the arc s
@@ -168,8 +208,8 @@ def _price(tour, kind, p, x, a, b, forward, backward, old, buf, rows, src, f, w,
         length = min(last - r, span) + 1
         for y in range(length):
             w[y] = buf[r + y - r0]
-        _row(w, length, rows[r - r0], legs, tau, service, fly, dist, s_l, lag, s_r, sigma_d, servable, depot_rt,
-             c1, range_m, table, tabled, window, span)
+        _row(w, length, rows[r - r0], scratch, rest, tau, service, fly, dist, s_l, lag, s_r, sigma_d, servable,
+             depot_rt, c1, range_m, table, loops, tabled, window, round_trips, span)
     for k in range(r0, a):
         f[k - r0] = forward[k]
     if a == 0:
@@ -192,7 +232,7 @@ def _price(tour, kind, p, x, a, b, forward, backward, old, buf, rows, src, f, w,
 
 @numba.njit(cache=True)
 def best_move(tour, pos, u, near, max_gap, forward, backward, old, tau, service, fly, dist, s_l, lag, s_r, sigma_d,
-              servable, depot_rt, c1, range_m, table, tabled, window, span):
+              servable, depot_rt, c1, range_m, table, loops, tabled, window, round_trips, span):
     """The cheapest move of node ``u``: (split cost [s], kind, position p of u, target, moves priced).
 
     ``forward``, ``backward`` and ``old`` are the labels and arcs of ``tour`` (:func:`labels`).
@@ -208,7 +248,8 @@ def best_move(tour, pos, u, near, max_gap, forward, backward, old, tau, service,
     f = np.empty(size)
     src = np.empty(size, dtype=np.int64)
     w = np.zeros(span + 1, dtype=np.int64)
-    legs = np.empty(span + 1)
+    scratch = np.empty((2, span + 1))
+    rest = np.zeros(span + 1, dtype=np.int64)
     p = pos[u]
     best, best_kind, best_x = np.inf, -1, -1
     priced = 0
@@ -230,9 +271,9 @@ def best_move(tour, pos, u, near, max_gap, forward, backward, old, tau, service,
                 lo, hi = (p + 1, q) if p < q else (q + 1, p)
                 if hi - lo < 1 or hi >= last:
                     continue
-            cost = _price(tour, kind, p, x, lo, hi, forward, backward, old, buf, rows, src, f, w, legs, tau, service,
-                          fly, dist, s_l, lag, s_r, sigma_d, servable, depot_rt, c1, range_m, table, tabled,
-                          window, span)
+            cost = _price(tour, kind, p, x, lo, hi, forward, backward, old, buf, rows, src, f, w, scratch, rest, tau,
+                          service, fly, dist, s_l, lag, s_r, sigma_d, servable, depot_rt, c1, range_m, table, loops,
+                          tabled, window, round_trips, span)
             priced += 1
             if cost < best:
                 best, best_kind, best_x = cost, kind, x

@@ -43,17 +43,23 @@ def _plan(problem, tour, ops):
     return Solution(route, sorties, operation_order=required_operations(problem, plain))
 
 
-def _all_partitions(last):
-    """Every cut of positions 0..last into truck legs and drone operations (i, j, k)."""
+def _all_partitions(last, round_trips=False):
+    """Every cut of positions 0..last into truck legs and drone operations (i, j, k); with
+    ``round_trips``, a stop p may first send the drone to p + 1 and back ((p, p + 1, p))."""
     def rec(p):
         if p == last:
             yield ()
             return
-        yield from rec(p + 1)
-        for k in range(p + 2, last + 1):
-            for j in range(p + 1, k):
-                for rest in rec(k):
-                    yield ((p, j, k),) + rest
+        for loop in ((), ((p, p + 1, p),)) if round_trips else ((),):
+            start = p + 1 + len(loop)
+            if start > last:
+                continue
+            for rest in rec(start):
+                yield loop + rest
+            for k in range(start + 1, last + 1):
+                for j in range(start, k):
+                    for rest in rec(k):
+                        yield loop + ((p, j, k),) + rest
     return rec(0)
 
 
@@ -64,6 +70,9 @@ CASES = [
     dict(alpha=2.0, handling=(3.0, 5.0, 7.0, 4.0), rules=Rules()),
     dict(alpha=2.0, handling=(3.0, 5.0, 0.0, 2.0), rules=Rules(drone_departs_at="launch_start",
                                                                depot_launch_time_s=0.0)),
+    dict(alpha=3.0, handling=(3.0, 5.0, 7.0, 4.0), rules=Rules(allow_return_to_launch=True)),
+    dict(alpha=3.0, handling=(6.0, 2.0, 1.0, 9.0), rules=Rules(allow_return_to_launch=True,
+                                                               drone_departs_at="launch_start")),
 ]
 
 
@@ -75,7 +84,7 @@ def test_split_equals_brute_force_over_all_partitions(case):
         tour = np.concatenate([[0], rng.permutation(np.arange(1, 6)), [6]])
         res = Splitter(p).split(tour)
         best = math.inf
-        for ops in _all_partitions(len(tour) - 1):
+        for ops in _all_partitions(len(tour) - 1, p.rules.allow_return_to_launch):
             ev = evaluate(p, _plan(p, tour, ops))
             if ev.feasible:
                 best = min(best, ev.makespan_s)
@@ -205,3 +214,22 @@ def test_compiled_moves_equal_the_batched_split_pricing(kind, case, max_truck_no
             assert sp.split(got[1]).cost_s == pytest.approx(got[0], rel=1e-12)
             compared += 1
     assert compared > (20 if kind == "agatz" else 5)
+
+
+def test_round_trips_are_priced_only_where_they_can_beat_the_truck():
+    """With a drone no faster than the truck on one Euclidean metric, a round trip never beats the truck
+    serving its customer on the same tour, so the split leaves them out and stays exact (the brute force
+    over every partition with round trips agrees)."""
+    rng = np.random.default_rng(13)
+    assert Splitter(_problem(rng, 6, alpha=2.0)).round_trips
+    assert Splitter(_problem(rng, 6, alpha=1.0, max_fly_s=80.0)).round_trips       # a range limit
+    assert Splitter(_problem(rng, 6, alpha=1.0, handling=(1.0, 0.0, 0.0, 0.0), rules=Rules.tspd())).round_trips
+    for alpha in (1.0, 0.5):
+        p = _problem(rng, 5, alpha=alpha)
+        sp = Splitter(p)
+        assert not sp.round_trips
+        for _ in range(3):
+            tour = np.concatenate([[0], rng.permutation(np.arange(1, 6)), [6]])
+            best = min(ev.makespan_s for ops in _all_partitions(len(tour) - 1, round_trips=True)
+                       if (ev := evaluate(p, _plan(p, tour, ops))).feasible)
+            assert sp.split(tour).cost_s == pytest.approx(best, rel=1e-9)
