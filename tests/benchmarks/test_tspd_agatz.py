@@ -28,6 +28,8 @@ def test_cells_and_summary_against_the_published_means():
     plain = [c for c in todo if c.radius is None]
     assert len(plain) == 4 and {(c.alpha, c.n) for c in plain} == {(1, 50), (2, 50)}
     assert all(c.radius is not None and c.n == 50 for c in todo[4:]) and len(todo) > 4
+    limited = bench.cases(folder, ("uniform",), (2,), (), None, (50,), (5, 15))
+    assert len(limited) == 20 and {c.radius for c in limited} == {5, 15}
     published = bench.read_published(folder)
     runs = [bench.Run("a", "uniform", 2, 50, None, 0, 1.0, 400.0, True, 1.0, 100.0, 1, 1, 10),
             bench.Run("b", "uniform", 2, 50, None, 0, 1.0, 420.0, True, 2.0, 120.0, 1, 1, 10)]
