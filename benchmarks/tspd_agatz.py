@@ -21,7 +21,8 @@ Writes into ``--out``:
 * ``tspd_agatz_gap.png``: our gap to ICP against n, one line per (set, α).
 
 Where a size has more than ten files (n = 250, 375, 500) the paper does not
-say which ten it used; ``--first 10`` runs the ten lowest-numbered ones.
+say which ten it used; ``--first 10`` runs the ten lowest-numbered ones, and
+``--skip 10 --first 10`` the next ten (the CSVs of both give the mean over all).
 Progress goes to stderr, one line per run.
 
     python -m truckdrone.benchmarks.tspd_agatz --quick            # the packaged sample when no --data is given
@@ -99,9 +100,11 @@ def parse_name(path: Path) -> Case | None:
                 int(m["radius"]) if m["radius"] else None)
 
 
-def cases(folder: Path, sets, alphas, sizes, first: int | None, radius_sizes, radius_factors=None) -> list[Case]:
-    """Instance files of the chosen cells, lowest-numbered first, at most ``first`` per cell; range-limited
-    files of ``radius_sizes`` with a factor in ``radius_factors`` (None: every factor)."""
+def cases(folder: Path, sets, alphas, sizes, first: int | None, radius_sizes, radius_factors=None,
+          skip: int = 0) -> list[Case]:
+    """Instance files of the chosen cells, lowest-numbered first, at most ``first`` per cell after the
+    ``skip`` lowest-numbered; range-limited files of ``radius_sizes`` with a factor in ``radius_factors``
+    (None: every factor)."""
     found: dict[tuple, list[Case]] = {}
     for s in sets:
         for path in sorted((folder / s).glob("*.txt")):
@@ -115,6 +118,7 @@ def cases(folder: Path, sets, alphas, sizes, first: int | None, radius_sizes, ra
     out = []
     for key in sorted(found, key=lambda k: (k[3] is not None, SETS.index(k[0]), k[1], k[2], k[3] or 0)):
         lst = sorted(found[key], key=lambda c: c.number)
+        lst = lst[skip:]
         out.extend(lst[:first] if first else lst)
     return out
 
@@ -154,7 +158,8 @@ def read_published(folder: Path) -> dict[tuple[str, int, int], dict]:
 
 
 def run(sizes=SIZES, sets=SETS, alphas=(1, 2, 3), time_limit_s=30.0, out=Path("benchmarks/out/tspd-agatz"),
-        quick=False, data=None, seed=0, first=None, radius_sizes=(50, 75, 100), radius_factors=None) -> list[Run]:
+        quick=False, data=None, seed=0, first=None, radius_sizes=(50, 75, 100), radius_factors=None,
+        skip=0) -> list[Run]:
     """Run every chosen file once (one process at a time), write the CSV, table and plot; return the runs."""
     folder = require("agatz_tspd", data, quick)
     published = read_published(folder)
@@ -162,7 +167,7 @@ def run(sizes=SIZES, sets=SETS, alphas=(1, 2, 3), time_limit_s=30.0, out=Path("b
         sizes, sets, alphas, first, radius_sizes = (50, 100), SETS, (1, 2, 3), 1, (50,)
     if quick:
         radius_factors = (10, 40)
-    todo = cases(folder, sets, alphas, sizes, first, radius_sizes, radius_factors)
+    todo = cases(folder, sets, alphas, sizes, first, radius_sizes, radius_factors, skip)
     if not todo:
         raise InputError(f"{folder}: no instance file for sizes {list(sizes)} and sets {list(sets)}")
     runs: list[Run] = []
@@ -280,6 +285,7 @@ def main(argv=None) -> int:
     ap.add_argument("--radius-factors", type=_ints, default=None,
                     help="range factors (the P of maxradius-P) of the limited-range files to run (default: all)")
     ap.add_argument("--first", type=int, default=None, help="at most this many files per cell, lowest-numbered first")
+    ap.add_argument("--skip", type=int, default=0, help="leave out this many lowest-numbered files of each cell")
     ap.add_argument("--time-limit", type=float, default=30.0, help="time limit per run [s], construction included")
     ap.add_argument("--seed", type=int, default=0)
     add_data_argument(ap)
@@ -292,7 +298,7 @@ def main(argv=None) -> int:
             raise InputError(f"--sets: unknown set {bad[0]!r}; choose from {', '.join(SETS)}")
         run(tuple(args.sizes), sets, tuple(args.alphas), args.time_limit, args.out, args.quick, args.data,
             args.seed, args.first, tuple(args.radius_sizes),
-            None if args.radius_factors is None else tuple(args.radius_factors))
+            None if args.radius_factors is None else tuple(args.radius_factors), args.skip)
     except InputError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2

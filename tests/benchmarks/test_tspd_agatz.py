@@ -30,6 +30,8 @@ def test_cells_and_summary_against_the_published_means():
     assert all(c.radius is not None and c.n == 50 for c in todo[4:]) and len(todo) > 4
     limited = bench.cases(folder, ("uniform",), (2,), (), None, (50,), (5, 15))
     assert len(limited) == 20 and {c.radius for c in limited} == {5, 15}
+    later = bench.cases(folder, ("uniform",), (2,), (50,), 3, (), None, skip=2)
+    assert [c.number for c in later] == [c.number for c in bench.cases(folder, ("uniform",), (2,), (50,), 5, ())][2:]
     published = bench.read_published(folder)
     runs = [bench.Run("a", "uniform", 2, 50, None, 0, 1.0, 400.0, True, 1.0, 100.0, 1, 1, 10),
             bench.Run("b", "uniform", 2, 50, None, 0, 1.0, 420.0, True, 2.0, 120.0, 1, 1, 10)]
