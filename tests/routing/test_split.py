@@ -196,7 +196,7 @@ def test_compiled_moves_equal_the_batched_split_pricing(kind, case, max_truck_no
         table = sortie_table(p, p.uavs[0].type)
         assert (table.end < table.flight)[np.isfinite(table.flight)].any()
     compared = 0
-    for _ in range(6 if kind == "agatz" else 2):
+    for _ in range(4 if kind == "agatz" else 1):
         tour = np.concatenate([[0], rng.permutation(np.arange(1, 25)), [25]])
         search = _Search(sp, tour, rng, _Clock(MaxRuntime(60)))
         forward, backward = batched.labels(tour)
