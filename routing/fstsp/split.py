@@ -244,21 +244,24 @@ class Splitter:
         cost, drone = self._plain_band(W, length)
         S = self.span
         if self.round_trips and S >= 2:
-            rest = np.concatenate([W[:, :1], W[:, 2:], np.zeros((W.shape[0], 1), dtype=W.dtype)], axis=1)
-            rest_cost, rest_drone = self._plain_band(rest, np.maximum(length - 1, 1))
             delay = self._round_trip_delay(W[:, 0], W[:, 1], length)
-            via = delay[:, None] + rest_cost[:, 1:S]
-            better = via < cost[:, 2:]
-            cost[:, 2:] = np.where(better, via, cost[:, 2:])
-            offset = np.where(rest_drone[:, 1:S] > 0, rest_drone[:, 1:S] + 1, 1)
-            drone[:, 2:] = np.where(better, -offset, drone[:, 2:])
+            rows = np.flatnonzero(np.isfinite(delay))      # only rows with a feasible round trip are priced again
+            if rows.size:
+                Wr = W[rows]
+                rest = np.concatenate([Wr[:, :1], Wr[:, 2:], np.zeros((rows.size, 1), dtype=W.dtype)], axis=1)
+                rest_cost, rest_drone = self._plain_band(rest, length[rows] - 1)
+                via = delay[rows, None] + rest_cost[:, 1:S]
+                better = via < cost[rows, 2:]
+                cost[rows, 2:] = np.where(better, via, cost[rows, 2:])
+                offset = np.where(rest_drone[:, 1:S] > 0, rest_drone[:, 1:S] + 1, 1)
+                drone[rows, 2:] = np.where(better, -offset, drone[rows, 2:])
         return (cost, drone) if with_drone else cost
 
     def _round_trip_delay(self, ti: np.ndarray, tj: np.ndarray, length: np.ndarray) -> np.ndarray:
         """How long a round trip from ``ti`` to ``tj`` holds the truck past its service at ``ti`` [s]; inf if none."""
         flight = self.fly[ti, tj] + self.fly[tj, ti] + self.sigma_drone
         span_s = np.maximum(self.s_l[ti], self.lag[ti] + flight)
-        valid = (length >= 3) & self.servable[tj] & (ti != self.end_depot)
+        valid = (length >= 3) & self.servable[tj]
         if self.range_m is not None:
             valid &= 2.0 * self.dist[ti, tj] <= self.range_m * (1 + 1e-12)
         elif not self.limitless:
