@@ -14,6 +14,7 @@ do not (the number of iterations done in the time depends on the machine).
 from __future__ import annotations
 
 import math
+import signal
 import threading
 import time
 
@@ -219,12 +220,21 @@ def stopped(stop: "StoppingCriterion | None") -> bool:
 class StopSearchOn:
     """While active, a thread calls ``solver.StopSearch()`` (a CP-SAT solver) once ``stop`` has no time left.
 
-    Checked ten times a second, so that a signal ends a long CP-SAT solve at once.
+    Checked ten times a second, so that a signal ends a long CP-SAT solve at once.  Every CP-SAT solve
+    runs inside one (``stop`` may be None), because of how CP-SAT treats SIGINT: with its default
+    ``catch_sigint_signal`` it installs its own handler and, when the solve ends, leaves SIGINT at the
+    operating system's default, so that a later Ctrl-C kills the process instead of reaching Python.
+    When Python has a handler of its own (the command line's, which sets an :class:`Interrupt` that
+    ``stop`` holds), CP-SAT is told not to catch SIGINT; otherwise it catches it (Ctrl-C ends the solve)
+    and Python's handler is put back afterwards.
     """
 
     def __init__(self, stop: "StoppingCriterion | None", solver):
         self._stop, self._solver, self._done = stop, solver, threading.Event()
         self._thread = threading.Thread(target=self._watch, daemon=True) if stop is not None else None
+        self._sigint = signal.getsignal(signal.SIGINT)
+        if self._sigint is not signal.default_int_handler:
+            solver.parameters.catch_sigint_signal = False
 
     def _watch(self) -> None:
         while not self._done.wait(0.1):
@@ -241,4 +251,6 @@ class StopSearchOn:
         self._done.set()
         if self._thread is not None:
             self._thread.join()
+        if self._sigint is signal.default_int_handler and threading.current_thread() is threading.main_thread():
+            signal.signal(signal.SIGINT, self._sigint)
 

@@ -35,6 +35,7 @@ from ortools.sat.python import cp_model
 
 from truckdrone.routing.problem import Problem
 from truckdrone.routing.sortie_table import sortie_table
+from truckdrone.routing.stop import StopSearchOn
 
 SCALE = 1000
 """Times enter CP-SAT in ms, rounded down."""
@@ -209,7 +210,8 @@ def _solve(m: cp_model.CpModel, loop: dict, time_limit_s: float, workers: int, d
         solver.parameters.max_time_in_seconds = float(time_limit_s)
     solver.parameters.num_search_workers = int(workers)
     solver.parameters.linearization_level = 2
-    status = solver.Solve(m)
+    with StopSearchOn(None, solver):
+        status = solver.Solve(m)
     found = status in (cp_model.OPTIMAL, cp_model.FEASIBLE)
     values = {j: int(solver.Value(y)) for j, y in loop.items()} if found else {}
     return _Stage(status, solver.BestObjectiveBound() / SCALE,

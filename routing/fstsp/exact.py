@@ -23,7 +23,6 @@ from __future__ import annotations
 
 import math
 import os
-import signal
 import time
 from typing import Callable
 
@@ -185,8 +184,6 @@ def solve_exact(problem: Problem, time_limit_s: float = 60.0, warm_start=None,
         # presolve probing costs more than it saves on these models (about twice as fast without it)
         solver.parameters.cp_model_probing_level = 0
         recorder = _Recorder(model, start, say)
-        if signal.getsignal(signal.SIGINT) is not signal.default_int_handler:
-            solver.parameters.catch_sigint_signal = False  # the caller handles Ctrl-C (through ``stop``)
         with StopSearchOn(stop, solver):
             status = solver.Solve(model.cp, recorder)
         branches = int(solver.NumBranches())

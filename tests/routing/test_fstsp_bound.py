@@ -59,7 +59,8 @@ def test_bound_is_below_every_archived_plan_of_25_customers_and_1_or_2_drones(ar
             continue
         key = (f.parent, sf.vehicle_file, sf.n_uavs)
         if key not in bounds:
-            bounds[key] = truck_work_bound(problem, time_limit_s=30)
+            # deterministic time: the same bound on any machine, however loaded
+            bounds[key] = truck_work_bound(problem, time_limit_s=3, deterministic=True)
         ev = evaluate(problem, sf.solution)
         assert bounds[key].bound_s <= ev.makespan_s + 1e-6, f
         gaps.append((ev.makespan_s - bounds[key].bound_s) / ev.makespan_s)

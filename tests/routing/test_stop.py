@@ -63,3 +63,38 @@ def test_phase_of_a_runtime_reports_its_own_time_left():
 def test_phase_bounds_are_checked(begin, end):
     with pytest.raises(InputError, match="Phase: need 0 <= begin < end <= 1"):
         Phase(MaxIterations(5), begin, end)
+
+
+SIGINT_AFTER_A_SOLVE = """
+import os, signal, sys, time
+from ortools.sat.python import cp_model
+from truckdrone.routing.stop import StopSearchOn
+seen = []
+if sys.argv[1] == "own":
+    signal.signal(signal.SIGINT, lambda signum, frame: seen.append(signum))
+m = cp_model.CpModel()
+x = m.new_int_var(0, 10, "x")
+m.maximize(x)
+solver = cp_model.CpSolver()
+with StopSearchOn(None, solver):
+    solver.solve(m)
+try:
+    os.kill(os.getpid(), signal.SIGINT)
+    time.sleep(0.5)
+except KeyboardInterrupt:
+    print("KeyboardInterrupt")
+else:
+    print("handled", seen)
+"""
+
+
+@pytest.mark.parametrize("handler, printed", [("own", "handled [2]"), ("default", "KeyboardInterrupt")])
+def test_sigint_reaches_python_after_a_cp_sat_solve(handler, printed):
+    """CP-SAT leaves SIGINT at the system default after a solve unless told otherwise: a later Ctrl-C
+    must still reach Python's handler (the command line's, or the default KeyboardInterrupt)."""
+    import subprocess
+    import sys
+
+    done = subprocess.run([sys.executable, "-c", SIGINT_AFTER_A_SOLVE, handler], capture_output=True, text=True,
+                          timeout=60)
+    assert (done.returncode, done.stdout.strip()) == (0, printed), done.stderr
