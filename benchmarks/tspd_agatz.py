@@ -6,13 +6,16 @@ For every (set, α, n) of the ``agatz_tspd/`` folder of the data folder
 limited-range files ``restricted/maxradius/`` (uniform, α = 2, n = 50, 75,
 100), one run per instance of :func:`routing.solve.solve` (the giant-tour
 search, :mod:`routing.fstsp.tspd_search`) with ``--time-limit`` and
-``--seed``.  Each run happens in a fresh process, which reports its peak
-resident memory.  Every plan is checked by :func:`routing.evaluate.evaluate`.
+``--seed``, through the sweep runner (:mod:`benchmarks.sweep`: ``--workers``,
+Dask, resumable).  Each run happens in a fresh process, which reports its
+peak resident memory.  Every plan is checked by :func:`routing.evaluate.evaluate`.
 
 Writes into ``--out``:
 
-* ``tspd_agatz.csv``: one row per run (file, set, α, n, range factor,
-  makespan, feasible, run time, peak memory, iterations, plans priced);
+* ``tspd_agatz.csv``: one row per run (file, set, α, n, range factor, seed,
+  time limit, makespan, feasible, run time, peak memory, iterations, plans
+  priced), appended as each run ends; a second run into the same folder
+  skips the (file, seed, time limit) already there;
 * ``tspd_agatz.md``: per cell our mean beside DPS/25, HGA-TAC+ best-of-runs /
   mean and ICP from ``published_means.csv`` (Lee, Kim, Park & Kwon 2025,
   Tables 10–12), the gap to ICP and the worst run time; for the range-limited
@@ -22,8 +25,10 @@ Writes into ``--out``:
 
 Where a size has more than ten files (n = 250, 375, 500) the paper does not
 say which ten it used; ``--first 10`` runs the ten lowest-numbered ones, and
-``--skip 10 --first 10`` the next ten (the CSVs of both give the mean over all).
-Progress goes to stderr, one line per run.
+``--skip 10 --first 10`` the next ten (run into the same folder, the CSV then
+holds all twenty; the table covers the files of the latest call).  Progress goes to stderr.  Timed runs side by side
+(``--workers 2``) share the machine's cores; the published numbers here ran
+one at a time.
 
     python -m truckdrone.benchmarks.tspd_agatz --quick            # the packaged sample when no --data is given
     python -m truckdrone.benchmarks.tspd_agatz --data DIR --sizes 50,75,100 --time-limit 20
@@ -31,19 +36,23 @@ Progress goes to stderr, one line per run.
 
 from __future__ import annotations
 
-import argparse
 import csv
 import math
+import multiprocessing
 import re
 import resource
 import statistics
 import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 from pathlib import Path
 
-from truckdrone.benchmarks.data import add_data_argument, require
+import pandas as pd
+
+from truckdrone.benchmarks.cli import benchmark_main
+from truckdrone.benchmarks.data import require
+from truckdrone.benchmarks.sweep import run_sweep
 from truckdrone.energy.errors import InputError
 from truckdrone.instances.atomic import open_output, write_text_atomic
 
@@ -123,24 +132,53 @@ def cases(folder: Path, sets, alphas, sizes, first: int | None, radius_sizes, ra
     return out
 
 
-def _solve_one(args) -> Run:
-    """Solve one file in this (fresh) process and report its peak memory."""
-    case, time_limit_s, seed = args
+RESULTS = ("instance", "makespan", "feasible", "runtime_s", "peak_rss_mib", "iterations", "priced",
+           "drone_customers")
+"""The columns a run adds to its case's parameters in ``tspd_agatz.csv``."""
+
+
+def case_table(todo: list[Case], time_limit_s: float, seed: int) -> pd.DataFrame:
+    """One sweep case per file; the id names the file, the seed and the time limit, so that a second run
+    into the same folder skips what is done and runs anything new."""
+    rows = [{"case_id": f"{Path(c.path).stem}/seed={seed}/limit={time_limit_s:g}s", "path": c.path, "set": c.set,
+             "alpha": c.alpha, "n": c.n, "radius": c.radius, "seed": int(seed), "time_limit_s": float(time_limit_s)}
+            for c in todo]
+    return pd.DataFrame(rows, columns=["case_id", "path", "set", "alpha", "n", "radius", "seed", "time_limit_s"])
+
+
+def task(params: dict) -> list[dict]:
+    """Solve one case in a fresh process (its peak resident memory is the run's); in a Dask worker, which may
+    not start processes, in the worker itself (the peak is then the worker's so far, an upper bound)."""
+    if multiprocessing.current_process().daemon:
+        return [_solve_one(params)]
+    with ProcessPoolExecutor(max_workers=1, mp_context=multiprocessing.get_context("spawn"),
+                             max_tasks_per_child=1) as pool:
+        return [pool.submit(_solve_one, params).result()]
+
+
+def _solve_one(params: dict) -> dict:
+    """Solve one file in this process; the :data:`RESULTS` of the run."""
     from truckdrone.instances.agatz import read_problem
     from truckdrone.routing.evaluate import evaluate
     from truckdrone.routing.solve import solve
     from truckdrone.routing.stop import MaxRuntime
 
-    problem = read_problem(case.path)
+    problem = read_problem(params["path"])
     t0 = time.perf_counter()
-    res = solve(problem, MaxRuntime(time_limit_s), seed=seed)
+    res = solve(problem, MaxRuntime(float(params["time_limit_s"])), seed=int(params["seed"]))
     runtime = time.perf_counter() - t0
     ev = evaluate(problem, res.solution) if res.solution is not None else None
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
-    return Run(Path(case.path).stem, case.set, case.alpha, case.n, case.radius, seed, time_limit_s,
-               ev.makespan_s if ev else math.inf, bool(ev and ev.feasible), runtime, peak,
-               res.statistics.iterations, res.statistics.evaluations,
-               len(res.solution.sorties) if res.solution else 0)
+    return {"instance": Path(params["path"]).stem, "makespan": ev.makespan_s if ev else math.inf,
+            "feasible": bool(ev and ev.feasible), "runtime_s": runtime, "peak_rss_mib": peak,
+            "iterations": res.statistics.iterations, "priced": res.statistics.evaluations,
+            "drone_customers": len(res.solution.sorties) if res.solution else 0}
+
+
+def validate(params: dict, rows: list[dict]) -> None:
+    """The plan passed the independent evaluator."""
+    if not all(str(r["feasible"]) == "True" for r in rows):
+        raise AssertionError(f"{params['case_id']}: the evaluator rejected the plan")
 
 
 def read_published(folder: Path) -> dict[tuple[str, int, int], dict]:
@@ -157,30 +195,50 @@ def read_published(folder: Path) -> dict[tuple[str, int, int], dict]:
     return out
 
 
-def run(sizes=SIZES, sets=SETS, alphas=(1, 2, 3), time_limit_s=30.0, out=Path("benchmarks/out/tspd-agatz"),
-        quick=False, data=None, seed=0, first=None, radius_sizes=(50, 75, 100), radius_factors=None,
-        skip=0) -> list[Run]:
-    """Run every chosen file once (one process at a time), write the CSV, table and plot; return the runs."""
+def run(out_dir="benchmarks/out/tspd-agatz", quick: bool = False, workers: int = 1, executor: str = "local",
+        scheduler: str | None = None, data=None, sizes=SIZES, sets=SETS, alphas=(1, 2, 3), time_limit_s: float = 30.0,
+        seed: int = 0, first: int | None = None, radius_sizes=(50, 75, 100), radius_factors=None,
+        skip: int = 0) -> dict:
+    """Run every chosen file once through the sweep runner (resumable), write the CSV, table and plot.
+
+    Parameters
+    ----------
+    data : path, optional
+        The folder holding ``agatz_tspd/`` (default ``$TRUCKDRONE_DATA``).
+    sizes, sets, alphas : sequences
+        The cells: n (nodes, depot included), sets of :data:`SETS`, drone speed factors.
+    time_limit_s : float
+        Per run, construction included [s].
+    first, skip : int
+        At most ``first`` files per cell after the ``skip`` lowest-numbered.
+    radius_sizes, radius_factors : sequences
+        The limited-range files: their n and range factors (None: every factor).
+
+    Returns
+    -------
+    dict
+        Paths of the outputs, the number of runs and of feasible plans.
+    """
+    bad = [s for s in sets if s not in SETS]
+    if bad:
+        raise InputError(f"--sets: unknown set {bad[0]!r}; choose from {', '.join(SETS)}")
     folder = require("agatz_tspd", data, quick)
     published = read_published(folder)
     if quick:
-        sizes, sets, alphas, first, radius_sizes = (50, 100), SETS, (1, 2, 3), 1, (50,)
-    if quick:
-        radius_factors = (10, 40)
+        sizes, sets, alphas, first, radius_sizes, radius_factors = (50, 100), SETS, (1, 2, 3), 1, (50,), (10, 40)
     todo = cases(folder, sets, alphas, sizes, first, radius_sizes, radius_factors, skip)
     if not todo:
         raise InputError(f"{folder}: no instance file for sizes {list(sizes)} and sets {list(sets)}")
-    runs: list[Run] = []
-    started = time.perf_counter()
-    with ProcessPoolExecutor(max_workers=1, max_tasks_per_child=1) as pool:
-        for q, case in enumerate(todo, 1):
-            r = pool.submit(_solve_one, (case, time_limit_s, seed)).result()
-            runs.append(r)
-            print(f"[{q}/{len(todo)}] {r.instance}: {r.makespan:.2f} ({'feasible' if r.feasible else 'INFEASIBLE'}) "
-                  f"in {r.runtime_s:.1f} s, peak {r.peak_rss_mib:.0f} MiB; {time.perf_counter() - started:.0f} s so far",
-                  file=sys.stderr, flush=True)
-            write(runs, published, out)
-    return runs
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    table = run_sweep(case_table(todo, time_limit_s, seed), task, out / "tspd_agatz.csv", validate=validate,
+                      workers=workers, executor=executor, scheduler=scheduler, desc="tspd-agatz")
+    runs = [Run(**{**{k: row[k] for k in Run.__dataclass_fields__},
+                   "radius": None if pd.isna(row["radius"]) else int(row["radius"])})
+            for row in table.to_dict("records")]
+    write(runs, published, out)
+    return {"csv": str(out / "tspd_agatz.csv"), "report": str(out / "tspd_agatz.md"),
+            "plot": str(out / "tspd_agatz_gap.png"), "runs": len(runs), "feasible": sum(r.feasible for r in runs)}
 
 
 def summary(runs: list[Run], published: dict) -> list[dict]:
@@ -214,13 +272,7 @@ def _fmt(x, digits=2) -> str:
 
 
 def write(runs: list[Run], published: dict, out: Path) -> None:
-    """``tspd_agatz.csv``, ``tspd_agatz.md`` and ``tspd_agatz_gap.png`` in ``out``."""
-    out.mkdir(parents=True, exist_ok=True)
-    with open_output(out / "tspd_agatz.csv", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=list(Run.__dataclass_fields__))
-        w.writeheader()
-        for r in runs:
-            w.writerow(asdict(r))
+    """``tspd_agatz.md`` and ``tspd_agatz_gap.png`` in ``out`` (the sweep writes ``tspd_agatz.csv``)."""
     rows = summary(runs, published)
     lines = ["# TSP-D on Agatz et al.'s instances", "",
              "Means of the makespan over the files run per cell (n counts the depot); published means from "
@@ -273,37 +325,30 @@ def _ints(text: str) -> list[int]:
     return [int(x) for x in text.split(",") if x.strip()]
 
 
+def _extend(parser) -> None:
+    parser.add_argument("--sizes", type=_ints, default=list(SIZES), help="n values (nodes, depot included)")
+    parser.add_argument("--sets", default=",".join(SETS), help="comma-separated: uniform, singlecenter, doublecenter")
+    parser.add_argument("--alphas", type=_ints, default=[1, 2, 3], help="drone speed factors")
+    parser.add_argument("--radius-sizes", type=_ints, default=[50, 75, 100],
+                        help="n values of the limited-range files to run (empty: none)")
+    parser.add_argument("--radius-factors", type=_ints, default=None,
+                        help="range factors (the P of maxradius-P) of the limited-range files to run (default: all)")
+    parser.add_argument("--first", type=int, default=None, help="at most this many files per cell, lowest-numbered first")
+    parser.add_argument("--skip", type=int, default=0, help="leave out this many lowest-numbered files of each cell")
+    parser.add_argument("--time-limit", type=float, default=30.0, help="time limit per run [s], construction included")
+    parser.add_argument("--seed", type=int, default=0)
+
+
+def _extra(args) -> dict:
+    return {"data": args.data, "sizes": tuple(args.sizes),
+            "sets": tuple(s.strip() for s in args.sets.split(",") if s.strip()), "alphas": tuple(args.alphas),
+            "time_limit_s": args.time_limit, "seed": args.seed, "first": args.first,
+            "radius_sizes": tuple(args.radius_sizes),
+            "radius_factors": None if args.radius_factors is None else tuple(args.radius_factors), "skip": args.skip}
+
+
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="tspd-agatz", description=__doc__.split("\n\n")[0])
-    ap.add_argument("--quick", action="store_true",
-                    help="the lowest-numbered file of each (set, α) at n = 50 and 100, and two range factors at n = 50")
-    ap.add_argument("--sizes", type=_ints, default=list(SIZES), help="n values (nodes, depot included)")
-    ap.add_argument("--sets", default=",".join(SETS), help="comma-separated: uniform, singlecenter, doublecenter")
-    ap.add_argument("--alphas", type=_ints, default=[1, 2, 3], help="drone speed factors")
-    ap.add_argument("--radius-sizes", type=_ints, default=[50, 75, 100],
-                    help="n values of the limited-range files to run (empty: none)")
-    ap.add_argument("--radius-factors", type=_ints, default=None,
-                    help="range factors (the P of maxradius-P) of the limited-range files to run (default: all)")
-    ap.add_argument("--first", type=int, default=None, help="at most this many files per cell, lowest-numbered first")
-    ap.add_argument("--skip", type=int, default=0, help="leave out this many lowest-numbered files of each cell")
-    ap.add_argument("--time-limit", type=float, default=30.0, help="time limit per run [s], construction included")
-    ap.add_argument("--seed", type=int, default=0)
-    add_data_argument(ap)
-    ap.add_argument("--out", type=Path, default=Path("benchmarks/out/tspd-agatz"))
-    args = ap.parse_args(argv)
-    sets = tuple(s.strip() for s in args.sets.split(",") if s.strip())
-    try:
-        bad = [s for s in sets if s not in SETS]
-        if bad:
-            raise InputError(f"--sets: unknown set {bad[0]!r}; choose from {', '.join(SETS)}")
-        run(tuple(args.sizes), sets, tuple(args.alphas), args.time_limit, args.out, args.quick, args.data,
-            args.seed, args.first, tuple(args.radius_sizes),
-            None if args.radius_factors is None else tuple(args.radius_factors), args.skip)
-    except InputError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
-    print((args.out / "tspd_agatz.md").read_text())
-    return 0
+    return benchmark_main(run, __doc__.split("\n\n")[0], "benchmarks/out/tspd-agatz", argv, _extend, _extra)
 
 
 if __name__ == "__main__":

@@ -48,10 +48,18 @@ def test_one_small_run_writes_csv_table_and_plot(tmp_path):
     shutil.copy(source / "published_means.csv", data)
     shutil.copy(source / "uniform" / "uniform-11-n6.txt", data / "uniform")
     out = tmp_path / "out"
-    assert bench.main(["--data", str(tmp_path / "data"), "--sizes", "6", "--sets", "uniform", "--radius-sizes", "",
-                       "--time-limit", "0.5", "--out", str(out)]) == 0
+    argv = ["--data", str(tmp_path / "data"), "--sizes", "6", "--sets", "uniform", "--radius-sizes", "",
+            "--out", str(out)]
+    assert bench.main(argv + ["--time-limit", "0.5"]) == 0
     rows = list(csv.DictReader(open(out / "tspd_agatz.csv")))
     assert len(rows) == 1 and rows[0]["feasible"] == "True" and float(rows[0]["peak_rss_mib"]) > 0
+    assert rows[0]["instance"] == "uniform-11-n6" and rows[0]["time_limit_s"] == "0.5"
     assert (out / "tspd_agatz_gap.png").stat().st_size > 0
     assert "| uniform | 2 | 6 | 1 | 1 |" in (out / "tspd_agatz.md").read_text()
+    # resumable: the same run again is skipped, another time limit is a new case
+    assert bench.main(argv + ["--time-limit", "0.5"]) == 0
+    assert len(list(csv.DictReader(open(out / "tspd_agatz.csv")))) == 1
+    assert bench.main(argv + ["--time-limit", "0.7"]) == 0
+    rows = list(csv.DictReader(open(out / "tspd_agatz.csv")))
+    assert [r["time_limit_s"] for r in rows] == ["0.5", "0.7"]
     assert bench.main(["--data", str(tmp_path / "data"), "--sets", "nowhere"]) == 2
