@@ -155,16 +155,43 @@ def labels(tour, tau, service, fly, dist, s_l, lag, s_r, sigma_d, servable, depo
     arc costs ``rows[r, d]`` (position r to r + d)."""
     last = len(tour) - 1
     rows = np.empty((last, span + 1))
+    _fill_rows(tour, rows, 0, last - 1, tau, service, fly, dist, s_l, lag, s_r, sigma_d, servable, depot_rt, c1,
+               range_m, table, loops, tabled, window, round_trips, span)
+    return _sweep(rows, last, span)
+
+
+@numba.njit(cache=True)
+def relabel(tour, rows, a, b, tau, service, fly, dist, s_l, lag, s_r, sigma_d, servable, depot_rt, c1, range_m, table,
+            loops, tabled, window, round_trips, span):
+    """:func:`labels` of ``tour`` from ``rows``, the arcs of a tour that differs from it only on positions
+    ``a`` … ``b``: only the arcs that start within ``span`` positions before ``a`` up to ``b`` are recomputed
+    (in ``rows``, which is returned)."""
+    last = len(tour) - 1
+    _fill_rows(tour, rows, max(a - span, 0), min(b, last - 1), tau, service, fly, dist, s_l, lag, s_r, sigma_d,
+               servable, depot_rt, c1, range_m, table, loops, tabled, window, round_trips, span)
+    return _sweep(rows, last, span)
+
+
+@numba.njit(cache=True)
+def _fill_rows(tour, rows, lo, hi, tau, service, fly, dist, s_l, lag, s_r, sigma_d, servable, depot_rt, c1, range_m,
+               table, loops, tabled, window, round_trips, span):
+    """``rows[r]`` for r = lo … hi: the arcs of ``tour`` from position r."""
+    last = len(tour) - 1
     w = np.zeros(span + 1, dtype=np.int64)
     scratch = np.empty((4, span + 1))
     rest = np.zeros(span + 1, dtype=np.int64)
     order = np.zeros(span + 1, dtype=np.int64)
-    for r in range(last):
+    for r in range(lo, hi + 1):
         length = min(last - r, span) + 1
         for x in range(length):
             w[x] = tour[r + x]
         _row(w, length, rows[r], scratch, rest, order, tau, service, fly, dist, s_l, lag, s_r, sigma_d, servable, depot_rt,
              c1, range_m, table, loops, tabled, window, round_trips, span)
+
+
+@numba.njit(cache=True)
+def _sweep(rows, last, span):
+    """The forward and backward labels of a tour from its arcs; and the arcs."""
     forward = np.full(last + 1, np.inf)
     forward[0] = 0.0
     for k in range(1, last + 1):

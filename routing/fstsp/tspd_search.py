@@ -202,6 +202,7 @@ class _Search:
         self.near = np.ascontiguousarray(np.vstack([np.zeros((1, near.shape[1]), dtype=np.int64), near]))
         self.moves = None
         self.compiled = None
+        self.tour, self.rows = None, None
         if splitter.compiled:
             from truckdrone.routing.fstsp import tspd_moves   # compiled pricing (numba loads on first use)
             self.moves = tspd_moves
@@ -209,12 +210,18 @@ class _Search:
         self.reset(tour, None)
 
     def reset(self, tour: np.ndarray, cost: float | None) -> None:
-        """Take ``tour`` (and recompute its labels)."""
-        self.tour = np.asarray(tour, dtype=np.int64).copy()
+        """Take ``tour`` (and recompute its labels: compiled, only the arcs near the positions that changed)."""
+        old, self.tour = self.tour, np.asarray(tour, dtype=np.int64).copy()
         self.pos = np.empty(len(self.tour), dtype=np.int64)
         self.pos[self.tour] = np.arange(len(self.tour))
         if self.compiled is not None:
-            self.forward, self.backward, self.rows = self.moves.labels(self.tour, *self.compiled)
+            if self.rows is None:
+                self.forward, self.backward, self.rows = self.moves.labels(self.tour, *self.compiled)
+            else:
+                changed = np.flatnonzero(old != self.tour)
+                if len(changed):
+                    self.forward, self.backward, self.rows = self.moves.relabel(
+                        self.tour, self.rows, int(changed[0]), int(changed[-1]), *self.compiled)
         else:
             self.forward, self.backward = self.sp.labels(self.tour)
         self.cost = float(self.forward[-1])
@@ -233,6 +240,7 @@ class _Search:
         self.sp = sp.widened(min(limit + WIDEN_BY, MOST_TRUCK_NODES))
         if self.compiled is not None:
             self.compiled = self.moves.arrays(self.sp)
+        self.rows = None                        # arcs of the narrower band: all recomputed
         self.reset(self.tour, None)
         return True
 

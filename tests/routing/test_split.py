@@ -216,6 +216,41 @@ def test_compiled_moves_equal_the_batched_split_pricing(kind, case, max_truck_no
     assert compared > (20 if kind == "agatz" else 5)
 
 
+@pytest.mark.parametrize("kind, case", PRICED[::2])
+def test_labels_updated_near_a_change_equal_labels_made_afresh(kind, case):
+    """After every move, perturbation and reset of a search (the arcs recomputed only near the positions that
+    changed), the labels and arcs are those of the tour computed from scratch."""
+    from truckdrone.routing.fstsp import tspd_moves
+    from truckdrone.routing.fstsp.tspd_search import _Clock, _Search
+
+    rng = np.random.default_rng(5)
+    p = _problem(rng, 40, **case) if kind == "agatz" else _energy_problem(*case)
+    m = p.n_customers
+    sp = Splitter(p, 4)
+    search = _Search(sp, np.concatenate([[0], rng.permutation(np.arange(1, m + 1)), [m + 1]]), rng,
+                     _Clock(MaxRuntime(60)))
+    checked = 0
+    for step in range(30):
+        if step % 3 == 0:
+            saved = search.tour.copy()
+            search.perturb()
+            if step % 2:
+                search.reset(saved, None)
+        else:
+            move = search.best_move(int(rng.integers(1, m + 1)))
+            if move is None:
+                continue
+            search.reset(move[1], move[0])
+        forward, backward, rows = tspd_moves.labels(search.tour, *search.compiled)
+        assert np.array_equal(search.forward, forward) and np.array_equal(search.backward, backward)
+        last = len(search.tour) - 1
+        for r in range(last):      # the arcs a row holds (the rest of a short row near the end is unused)
+            length = min(last - r, sp.span)
+            assert np.array_equal(search.rows[r, 1:length + 1], rows[r, 1:length + 1]), (step, r)
+        checked += 1
+    assert checked >= 15
+
+
 def test_round_trips_are_priced_only_where_they_can_beat_the_truck():
     """With a drone no faster than the truck on one Euclidean metric, a round trip never beats the truck
     serving its customer on the same tour, so the split leaves them out and stays exact (the brute force
