@@ -303,6 +303,8 @@ def best_move(tour, pos, u, near, max_gap, forward, backward, old, tau, service,
     p = pos[u]
     best, best_kind, best_x = np.inf, -1, -1
     priced = 0
+    inserted = np.full(2 * len(near[u]), -1, dtype=np.int64)   # positions u was already priced at
+    n_inserted = 0
     for v in near[u]:
         q = pos[v]
         if abs(p - q) > max_gap:
@@ -313,6 +315,14 @@ def best_move(tour, pos, u, near, max_gap, forward, backward, old, tau, service,
                 x = qq + 1 if kind == INSERT_AFTER else qq
                 if x == p:
                     continue
+                seen = False                         # after v = before v's successor: the same tour
+                for y in range(n_inserted):
+                    if inserted[y] == x:
+                        seen = True
+                if seen:
+                    continue
+                inserted[n_inserted] = x
+                n_inserted += 1
                 lo, hi = min(p, x), max(p, x)
             elif kind == SWAP:
                 x, lo, hi = q, min(p, q), max(p, q)
