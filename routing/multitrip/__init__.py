@@ -34,8 +34,9 @@ from truckdrone.routing.stop import StoppingCriterion
 __all__ = ["DroneClass", "MultiTripEvaluation", "MultiTripProblem", "MultiTripSolution", "Trip",
            "evaluate", "only_customers", "servable_customers", "solve"]
 
-HEURISTIC_PAIR_SHARE = 0.1
-"""Share of the heuristic's time limit spent enumerating one- and two-customer trips for recombination."""
+HEURISTIC_POOL_SHARE = 0.1
+"""Share of the heuristic's time limit spent enumerating trips (by size: one customer, two, …; all of
+them where the time allows) for recombination."""
 
 WARM_START_MAX_S = 3.0
 """Time the exact method spends on a heuristic plan that starts CP-SAT (instances of more than
@@ -121,8 +122,8 @@ def solve(problem: MultiTripProblem, method: str = "heuristic", time_limit_s: fl
         iterations = len(pool)
     else:
         from truckdrone.routing.multitrip.solve_heuristic import solve_heuristic
-        plan, search, trace = solve_heuristic(problem, servable, time_limit_s=time_limit_s * (1 - HEURISTIC_PAIR_SHARE),
-                                              seed=seed, pair_time_s=time_limit_s * HEURISTIC_PAIR_SHARE, stop=stop)
+        plan, search, trace = solve_heuristic(problem, servable, time_limit_s=time_limit_s * (1 - HEURISTIC_POOL_SHARE),
+                                              seed=seed, pool_time_s=time_limit_s * HEURISTIC_POOL_SHARE, stop=stop)
         trips = plan.trips
         status = "feasible"
         evaluations = search.checker.checks

@@ -94,8 +94,13 @@ class Alternative(Protocol):
 
 def solve_pool(problem: MultiTripProblem, pool: TripPool, time_limit_s: float, seed: int = 0,
                hint: tuple[Trip, ...] | None = None, log: bool = False,
-               alternative: Alternative | None = None, stop: StoppingCriterion | None = None) -> PoolSolution:
+               alternative: Alternative | None = None, stop: StoppingCriterion | None = None,
+               decompose: bool = True) -> PoolSolution:
     """Best choice and schedule of trips from ``pool`` within ``time_limit_s``.
+
+    Objectives that are sums over trips (:data:`ADDITIVE`) are solved by
+    decomposition (:func:`_solve_decomposed`) unless ``decompose`` is False;
+    the makespan, the drones used and ``alternative`` by the joint model.
 
     With ``alternative`` every customer is served by a trip or by it, and the
     makespan covers both (the parallel drone scheduling TSP's joint model).
@@ -103,20 +108,13 @@ def solve_pool(problem: MultiTripProblem, pool: TripPool, time_limit_s: float, s
     it has no time left; the best solution found so far is kept.
     """
     t_start = time.perf_counter()
+    if decompose and alternative is None and set(problem.objective) <= ADDITIVE:
+        return _solve_decomposed(problem, pool, time_limit_s, t_start, seed, hint, log, stop)
     model = cp_model.CpModel()
     n = len(pool)
     covered = pool.covered()
     cls_of = np.asarray(pool.class_index, dtype=int)
-    dur = [int(math.ceil(d * TIME_SCALE - 1e-6)) for d in pool.duration_s]
-    rel = [int(math.ceil(r * TIME_SCALE - 1e-6)) if np.isfinite(r) else 0 for r in pool.release_end_s]
-    turn = [int(math.ceil(c.turnaround_s * TIME_SCALE - 1e-6)) for c in problem.fleet]
-    if np.isfinite(problem.horizon_s):
-        ub = int(math.floor(problem.horizon_s * TIME_SCALE + 1e-6))
-    else:
-        ub = int(sum(dur) + max(rel, default=0) + (max(turn) + 1) * (n + 1)) + 1
-    if alternative is not None:
-        ub = max(ub, alternative.upper_bound(TIME_SCALE))
-    lst = [int(math.floor(s * TIME_SCALE + 1e-6)) if s * TIME_SCALE < ub else ub for s in pool.latest_start_s]
+    dur, rel, lst, turn, ub = _scaled_times(problem, pool, alternative.upper_bound(TIME_SCALE) if alternative else 0)
     x = [model.new_bool_var(f"x{t}") for t in range(n)]
     starts, ends, intervals = [], [], []
     building = t_start + BUILD_SHARE * time_limit_s
@@ -227,6 +225,16 @@ def solve_pool(problem: MultiTripProblem, pool: TripPool, time_limit_s: float, s
         return PoolSolution(None, False, False, None, tuple(stages))
     return PoolSolution(_assign(problem, pool, values, dur, rel, turn, cls_of), optimal, False, bound, tuple(stages))
 
+
+CONFLICTS_PER_ROUND = 10
+"""Unschedulable choices after which a master solve of :func:`_solve_decomposed` stops, to be solved
+again with their cuts."""
+
+SCHEDULE_LIMIT_S = 5.0
+"""Longest CP-SAT solve of one subproblem of :func:`_solve_decomposed` (a few trips on a few drones)."""
+
+ADDITIVE = frozenset({"energy", "flight_time", "travel", "energy-cost", "travel+energy-cost"})
+"""Objectives that are sums over the chosen trips: :func:`solve_pool` decomposes them (:func:`_solve_decomposed`)."""
 
 BUILD_SHARE = 0.6
 """Share of the time limit by which the trips' variables must be built, else the pool is not solved."""
@@ -343,12 +351,12 @@ class _SolveClock:
         """Seconds left for solving: to the end, less the expected overrun of one call."""
         return self.end - time.perf_counter() - self.overrun_s
 
-    def solve(self, solver: cp_model.CpSolver, model: cp_model.CpModel, limit_s: float):
-        """``solver.solve(model)`` within ``limit_s`` (at least 0.05 s); records its overrun."""
+    def solve(self, solver: cp_model.CpSolver, model: cp_model.CpModel, limit_s: float, callback=None):
+        """``solver.solve(model, callback)`` within ``limit_s`` (at least 0.05 s); records its overrun."""
         solver.parameters.max_time_in_seconds = max(0.05, limit_s)
         t = time.perf_counter()
         with StopSearchOn(self.stop, solver):
-            status = solver.solve(model)
+            status = solver.solve(model, callback)
         self.overrun_s = max(time.perf_counter() - t - solver.parameters.max_time_in_seconds, self.overrun_s)
         return status
 
@@ -361,13 +369,16 @@ def _weighted(x, dur, members, extra: int):
 
 def _objectives(problem: MultiTripProblem, pool: TripPool, x, dur, cmax, used) -> dict:
     """Every objective's expression in model units."""
+    sums = {name: cp_model.LinearExpr.weighted_sum(x, c) for name, c in _additive(problem, pool, dur).items()}
+    return {"makespan": cmax, "drones": sum(used), **sums}
+
+
+def _additive(problem: MultiTripProblem, pool: TripPool, dur: list[int]) -> dict[str, list[int]]:
+    """Per :data:`ADDITIVE` objective, every trip's term in model units."""
     energy = [int(math.ceil(e * ENERGY_SCALE)) if np.isfinite(e) else 0 for e in pool.energy_j]
     travel, cost = _costs(problem, pool)
-    energy_sum = cp_model.LinearExpr.weighted_sum(x, energy)
-    return {"makespan": cmax, "energy": energy_sum, "energy-cost": energy_sum,
-            "flight_time": cp_model.LinearExpr.weighted_sum(x, dur), "drones": sum(used),
-            "travel": cp_model.LinearExpr.weighted_sum(x, travel),
-            "travel+energy-cost": cp_model.LinearExpr.weighted_sum(x, cost)}
+    return {"energy": energy, "energy-cost": energy, "flight_time": list(dur), "travel": travel,
+            "travel+energy-cost": cost}
 
 
 def _costs(problem: MultiTripProblem, pool: TripPool) -> tuple[list[int], list[int]]:
@@ -425,3 +436,263 @@ def _assign(problem, pool, values, dur, rel, turn, cls_of) -> tuple[Trip, ...]:
         free[d] = end
         out.append(Trip(d, pool.customers[t], s / TIME_SCALE))
     return tuple(out)
+
+
+def _scaled_times(problem: MultiTripProblem, pool: TripPool, at_least: int = 0):
+    """Per trip in model units (1/:data:`TIME_SCALE` s): duration and release end rounded up, latest
+    start down (capped at ``ub``); per class the turnaround; and ``ub``, the horizon (or a bound no
+    schedule needs to pass), raised to ``at_least``."""
+    dur = [int(math.ceil(d * TIME_SCALE - 1e-6)) for d in pool.duration_s]
+    rel = [int(math.ceil(r * TIME_SCALE - 1e-6)) if np.isfinite(r) else 0 for r in pool.release_end_s]
+    turn = [int(math.ceil(c.turnaround_s * TIME_SCALE - 1e-6)) for c in problem.fleet]
+    if np.isfinite(problem.horizon_s):
+        ub = int(math.floor(problem.horizon_s * TIME_SCALE + 1e-6))
+    else:
+        ub = int(sum(dur) + max(rel, default=0) + (max(turn, default=0) + 1) * (len(pool) + 1)) + 1
+    ub = max(ub, at_least)
+    lst = [int(math.floor(s * TIME_SCALE + 1e-6)) if s * TIME_SCALE < ub else ub for s in pool.latest_start_s]
+    return dur, rel, lst, turn, ub
+
+
+def _solve_decomposed(problem: MultiTripProblem, pool: TripPool, time_limit_s: float, t_start: float, seed: int,
+                      hint, log: bool, stop) -> PoolSolution:
+    """:func:`solve_pool` for objectives that are sums over trips (:data:`ADDITIVE`): a logic-based
+    Benders decomposition.
+
+    The master problem chooses the trips (set partitioning, with the joint model's load cut, valid
+    for every schedule; its mandatory-trip cuts are left out: on Set_A1_Cust_35_3 they kept CP-SAT
+    from any useful bound for 30 s, against the optimum in 7 s without them); the subproblem schedules the chosen trips of
+    each class on its drones (the joint model's intervals and cumulative constraint, with a handful
+    of trips).  A choice that cannot be scheduled yields a conflict: a subset of its trips that
+    cannot be scheduled together, shrunk by deletion until every trip in it matters; the cut
+    forbids choosing that subset again, or the subset with any of its trips replaced by one
+    serving the same customers whose interval is no looser (duration and release end no smaller,
+    latest start no later).  A cut removes only unschedulable choices, so the master stays a
+    relaxation: a master optimum that can be scheduled is optimal over the pool, and the master's
+    bound is a bound.  A lexicographic objective is solved stage by stage as in the joint model.
+    On Cheng et al.'s Set_A1_Cust_35_3 (15 003 trips, objective ``travel``) this proves the optimum
+    in seconds, where the joint model (15 003 optional intervals in one cumulative constraint)
+    did not reach it in a minute.
+    """
+    n = len(pool)
+    cls_of = np.asarray(pool.class_index, dtype=int)
+    dur, rel, lst, turn, ub = _scaled_times(problem, pool)
+    timed = any(rel[t] > dur[t] for t in range(n)) or any(lst[t] < ub for t in range(n))
+    model = cp_model.CpModel()
+    x = [model.new_bool_var(f"x{t}") for t in range(n)]
+    by_customer: dict[int, list[int]] = {}
+    for t, trip in enumerate(pool.customers):
+        for c in trip:
+            by_customer.setdefault(c, []).append(t)
+    for c in sorted(by_customer):
+        model.add_exactly_one([x[t] for t in by_customer[c]])
+    members = [[t for t in range(n) if cls_of[t] == k] for k in range(len(problem.fleet))]
+    for k, cls in enumerate(problem.fleet):
+        if members[k] and timed:
+            model.add(_weighted(x, dur, members[k], turn[k]) <= cls.count * (ub + turn[k]))
+    cut_of = _ConflictCuts(problem, pool, dur, rel, lst, turn)
+    coeffs = _additive(problem, pool, dur)
+    solver = cp_model.CpSolver()
+    solver.parameters.num_workers = _workers()
+    solver.parameters.random_seed = int(seed)
+    solver.parameters.log_search_progress = log
+    solver.parameters.linearization_level = 2
+    solver.parameters.cp_model_probing_level = 0
+    clock = _SolveClock(t_start + time_limit_s, SOLVE_OVERHEAD_S_PER_TRIP * n, stop)
+    schedule = _Scheduler(problem, dur, rel, lst, turn, ub, cls_of, timed, clock)
+    best = None                          # (chosen flags, starts) of the best schedulable choice
+    if hint:
+        chosen = [pool.index_of(int(problem.drone_class_index[tr.drone]), tr.customers) for tr in hint]
+        if None not in chosen and len(set(chosen)) == len(chosen):
+            starts = schedule(chosen)
+            if starts is not None:
+                best = ([t in set(chosen) for t in range(n)], starts)
+    stages, optimal, bound = [], True, None
+    n_obj = len(problem.objective)
+    for k, name in enumerate(problem.objective):
+        terms = coeffs[name]
+        expr = cp_model.LinearExpr.weighted_sum(x, terms)
+        model.minimize(expr)
+        stage_end = time.perf_counter() + (clock.left() / (n_obj - k) if k < n_obj - 1 else clock.left())
+        stage_done = False
+        while not stage_done:
+            left = min(stage_end - time.perf_counter(), clock.left())
+            if left < 0.1 or stopped(stop):
+                break
+            model.clear_hints()
+            if best is not None:
+                for t in range(n):
+                    model.add_hint(x[t], best[0][t])
+            seen = _Incumbents(x, schedule)
+            status = clock.solve(solver, model, left, seen)
+            for flags, starts in seen.schedulable:
+                if best is None or _value(terms, best[0]) > _value(terms, flags):
+                    best = (flags, starts)
+            for conflict in seen.conflicts:
+                trips, most = cut_of(conflict)
+                model.add(cp_model.LinearExpr.sum([x[t] for t in trips]) <= most)
+            if status == cp_model.INFEASIBLE:
+                stages.append(solver.status_name(status))
+                if best is None:                      # no partition at all, or every one unschedulable
+                    return PoolSolution(None, False, k == 0, None, tuple(stages))
+                break
+            if status not in (cp_model.OPTIMAL, cp_model.FEASIBLE):
+                stages.append(solver.status_name(status))
+                break
+            if k == 0:
+                b = _unscale(name, solver.best_objective_bound, problem, n)
+                bound = b if bound is None else max(bound, b)
+            if seen.cut_short:
+                continue
+            if not seen.last_schedulable:            # the master's last choice cannot be scheduled
+                if seen.unknown:                      # a subproblem ran out of time: nothing proven
+                    stages.append("UNKNOWN")
+                    break
+                continue                              # its conflict is cut off: solve again
+            stages.append(solver.status_name(status))
+            stage_done = status == cp_model.OPTIMAL
+        if not stage_done:
+            optimal = False
+            break
+        model.add(expr <= _value(terms, best[0]))
+    if best is None:
+        return PoolSolution(None, False, False, bound, tuple(stages))
+    return PoolSolution(_assign(problem, pool, best, dur, rel, turn, cls_of), optimal, False, bound, tuple(stages))
+
+
+def _value(terms: list[int], flags) -> int:
+    """An additive objective at the choice ``flags`` (model units)."""
+    return sum(c for c, f in zip(terms, flags) if f)
+
+
+class _ConflictCuts:
+    """The cut of :func:`_solve_decomposed` that a conflict (trips of one class that cannot be
+    scheduled together) yields: ``(trips, most)`` for Σ x_t ≤ most over ``trips``."""
+
+    def __init__(self, problem: MultiTripProblem, pool: TripPool, dur, rel, lst, turn):
+        self.count = [cls.count for cls in problem.fleet]
+        self.cls_of = np.asarray(pool.class_index, dtype=int)
+        self.dur, self.rel, self.lst = dur, rel, lst
+        self.lst_a = np.asarray(lst)
+        # earliest end, turnaround included: a chosen trip occupies a drone over [latest start, this)
+        self.ends_a = np.asarray([max(d, r) + turn[k] for d, r, k in zip(dur, rel, self.cls_of)])
+        self.customers = pool.customers
+        self.same_set: dict[tuple, list[int]] = {}
+        for t, trip in enumerate(pool.customers):
+            self.same_set.setdefault((int(self.cls_of[t]), frozenset(trip)), []).append(t)
+
+    def __call__(self, conflict: list[int]) -> tuple[list[int], int]:
+        k = int(self.cls_of[conflict[0]])
+        tau = max(self.lst[t] for t in conflict)
+        if len(conflict) > self.count[k] and tau < min(self.ends_a[t] for t in conflict):
+            # all of them fly at tau: at most count of the trips that surely fly then
+            group = np.flatnonzero((self.lst_a <= tau) & (self.ends_a > tau) & (self.cls_of == k))
+            return [int(t) for t in group], self.count[k]
+        # not all of the conflict, nor of it with a trip replaced by one of the same customers and no
+        # looser interval (the sets are disjoint: the conflict's trips serve different customers)
+        return [u for t in conflict for u in self.same_set[(k, frozenset(self.customers[t]))]
+                if self.dur[u] >= self.dur[t] and self.rel[u] >= self.rel[t] and self.lst[u] <= self.lst[t]], \
+            len(conflict) - 1
+
+
+class _Incumbents(cp_model.CpSolverSolutionCallback):
+    """Every choice the master finds, as it finds it: the schedulable ones (with their starts) and the
+    conflicts of the others (:meth:`_Scheduler.conflict`)."""
+
+    def __init__(self, x, schedule: "_Scheduler"):
+        super().__init__()
+        self.x, self.schedule = x, schedule
+        self.schedulable: list[tuple[list[bool], list[int]]] = []
+        self.conflicts: list[list[int]] = []
+        self.last_schedulable = False
+        self.unknown = False
+        self.cut_short = False
+
+    def on_solution_callback(self) -> None:
+        flags = [self.boolean_value(v) for v in self.x]
+        chosen = [t for t, f in enumerate(flags) if f]
+        starts = self.schedule(chosen)
+        self.last_schedulable = starts is not None
+        if starts is not None:
+            self.schedulable.append((flags, starts))
+            return
+        conflict = self.schedule.conflict(chosen)
+        self.unknown = conflict is None
+        if conflict is not None:
+            self.conflicts.append(conflict)
+            if len(self.conflicts) >= CONFLICTS_PER_ROUND:     # cut them off and solve again
+                self.cut_short = True
+                self.stop_search()
+
+
+class _Scheduler:
+    """The subproblem of :func:`_solve_decomposed`: the chosen trips of each class on its drones."""
+
+    def __init__(self, problem, dur, rel, lst, turn, ub, cls_of, timed: bool, clock: _SolveClock):
+        self.problem, self.dur, self.rel, self.lst, self.turn, self.ub = problem, dur, rel, lst, turn, ub
+        self.cls_of, self.timed, self.clock = cls_of, timed, clock
+        self.unknown = False
+
+    def __call__(self, chosen: list[int]) -> list[int] | None:
+        """Start of every trip (zero for those not chosen), or None if the chosen ones cannot be scheduled."""
+        starts = [0] * len(self.cls_of)
+        for k in range(len(self.problem.fleet)):
+            got = self._class(k, [t for t in chosen if self.cls_of[t] == k])
+            if got is None:
+                return None
+            for t, s in got.items():
+                starts[t] = s
+        return starts
+
+    def conflict(self, chosen: list[int]) -> list[int] | None:
+        """A subset of ``chosen`` of one class that cannot be scheduled, each of its trips needed; None
+        if a subproblem ended without an answer."""
+        self.unknown = False
+        for k in range(len(self.problem.fleet)):
+            core = [t for t in chosen if self.cls_of[t] == k]
+            if self._class(k, core) is not None:
+                continue
+            if self.unknown:
+                return None
+            for t in list(core):
+                trial = [u for u in core if u != t]
+                if self._class(k, trial) is None and not self.unknown:
+                    core = trial
+                self.unknown = False
+            return core
+        return None
+
+    def _class(self, k: int, trips: list[int]) -> dict[int, int] | None:
+        """Starts of the class-k trips ``trips`` on its drones, or None (``unknown`` set when the solve
+        ended without proving infeasibility)."""
+        count, tk = self.problem.fleet[k].count, self.turn[k]
+        if not self.timed:                  # no windows, no horizon: back to back on the least loaded drone
+            loads = [0] * count
+            out = {}
+            for t in trips:
+                d = loads.index(min(loads))
+                out[t] = loads[d]
+                loads[d] += self.dur[t] + tk
+            return out
+        if len(trips) <= count:             # a drone each, leaving at once (a later start ends no earlier)
+            ok = all(self.lst[t] >= 0 and max(self.dur[t], self.rel[t]) <= self.ub for t in trips)
+            return {t: 0 for t in trips} if ok else None
+        model = cp_model.CpModel()
+        starts, intervals = {}, []
+        for t in trips:
+            s = model.new_int_var(0, max(self.lst[t], 0), "")
+            e = model.new_int_var(0, self.ub, "")
+            model.add(e >= s + self.dur[t])
+            model.add(e >= self.rel[t])
+            intervals.append(model.new_interval_var(s, model.new_int_var(self.dur[t] + tk, self.ub + tk, ""), e + tk, ""))
+            starts[t] = s
+        model.add_cumulative(intervals, [1] * len(trips), count)
+        solver = cp_model.CpSolver()
+        solver.parameters.num_workers = 1
+        solver.parameters.catch_sigint_signal = False   # may run in the master's callback thread
+        solver.parameters.max_time_in_seconds = min(SCHEDULE_LIMIT_S, max(0.05, self.clock.left()))
+        status = solver.solve(model)
+        if status in (cp_model.OPTIMAL, cp_model.FEASIBLE):
+            return {t: solver.value(s) for t, s in starts.items()}
+        self.unknown = status != cp_model.INFEASIBLE
+        return None

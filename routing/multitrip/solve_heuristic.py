@@ -224,16 +224,16 @@ class Search:
 
 
 def solve_heuristic(problem: MultiTripProblem, servable: list[int], time_limit_s: float = 30.0, seed: int = 0,
-                    pair_time_s: float = 0.0, stop: StoppingCriterion | None = None):
-    """Best plan found within ``time_limit_s`` (+ ``pair_time_s``); returns (plan, search, trace).
+                    pool_time_s: float = 0.0, stop: StoppingCriterion | None = None):
+    """Best plan found within ``time_limit_s`` (+ ``pool_time_s``); returns (plan, search, trace).
 
-    ``pair_time_s`` [s] is spent enumerating one- and two-customer trips into
+    ``pool_time_s`` [s] is spent enumerating trips, shortest first (:func:`enumerate_trips`), into
     the pool that recombination chooses from.  ``stop``: see :func:`routing.multitrip.solve`.
     """
     t0 = time.perf_counter()
     search = Search(problem, servable, seed)
-    if pair_time_s > 0:
-        enumerate_trips(problem, max_size=2, time_limit_s=pair_time_s, pool=search.pool, stop=stop)
+    if pool_time_s > 0:
+        enumerate_trips(problem, time_limit_s=pool_time_s, pool=search.pool, stop=stop)
     deadline = time.perf_counter() + time_limit_s
     trace = []
     if not servable:

@@ -221,3 +221,100 @@ def test_pool_solve_starts_no_stage_that_would_end_after_the_limit(monkeypatch):
     monkeypatch.setattr(setpartition, "SOLVE_OVERHEAD_S_PER_TRIP", 10.0 / len(pool))   # 10 s expected overrun
     unsolved = setpartition.solve_pool(problem, pool, time_limit_s=5.0)
     assert unsolved.trips is None and not unsolved.optimal and not calls
+
+
+def _cheng_sample(n_drones, objective):
+    from importlib.resources import files
+
+    from truckdrone.instances.cheng import read_cheng
+
+    path = files("truckdrone.benchmarks") / "samples" / "cheng_drp_a" / "Set_A1_Cust_10_1.txt"
+    return read_cheng(path, n_drones=n_drones, objective=objective)
+
+
+@pytest.mark.parametrize("n_drones", [1, 2, 3])
+@pytest.mark.parametrize("objective", [("travel",), ("energy-cost",), ("travel+energy-cost",), ("travel", "energy")])
+def test_decomposed_pool_solve_equals_the_joint_model(n_drones, objective):
+    """Sums over trips are solved by decomposition (trips chosen, then scheduled, unschedulable choices
+    cut off); on Cheng et al.'s Set_A1_Cust_10_1 with one drone (no plan), two (the schedule binds:
+    choices are cut off) and three it proves what the joint model proves, stage by stage."""
+    from truckdrone.routing.multitrip import setpartition
+    from truckdrone.routing.multitrip.evaluate import evaluate
+    from truckdrone.routing.multitrip.pool import enumerate_trips
+    from truckdrone.routing.multitrip.solution import MultiTripSolution
+
+    problem = _cheng_sample(n_drones, objective)
+    pool = enumerate_trips(problem)
+    cut = []
+    original = setpartition._Incumbents.on_solution_callback
+
+    def counting(self):
+        original(self)
+        cut.append(not self.last_schedulable)
+
+    setpartition._Incumbents.on_solution_callback = counting
+    try:
+        split = setpartition.solve_pool(problem, pool, time_limit_s=30)
+    finally:
+        setpartition._Incumbents.on_solution_callback = original
+    joint = setpartition.solve_pool(problem, pool, time_limit_s=30, decompose=False)
+    assert (split.trips is None) == (joint.trips is None)
+    assert split.infeasible == joint.infeasible
+    if joint.trips is None:
+        assert joint.infeasible and n_drones == 1
+        return
+    assert split.optimal and joint.optimal
+    assert split.bound == pytest.approx(joint.bound, abs=1e-6)
+    if n_drones == 2:
+        assert any(cut)             # the first choices could not be scheduled
+    a = evaluate(problem, MultiTripSolution(split.trips))
+    b = evaluate(problem, MultiTripSolution(joint.trips))
+    assert a.feasible and b.feasible
+    for name in objective:           # equal in model units; the real values differ by the rounding only
+        assert a.objective(name) == pytest.approx(b.objective(name), abs=0.01 * problem.n_customers)
+
+
+def test_a_conflict_cannot_be_scheduled_and_needs_each_of_its_trips():
+    """The subproblem's conflict (shrunk by deletion) cannot be scheduled, and without any one of its
+    trips it can; its cut excludes it and no schedulable choice; the schedule of a schedulable choice
+    meets every trip's window and the horizon."""
+    from truckdrone.routing.multitrip import setpartition
+    from truckdrone.routing.multitrip.pool import enumerate_trips
+
+    problem = _cheng_sample(2, ("travel",))
+    pool = enumerate_trips(problem)
+    dur, rel, lst, turn, ub = setpartition._scaled_times(problem, pool)
+    clock = setpartition._SolveClock(float("inf"), 0.0)
+    schedule = setpartition._Scheduler(problem, dur, rel, lst, turn, ub, np.asarray(pool.class_index), True, clock)
+    cut_of = setpartition._ConflictCuts(problem, pool, dur, rel, lst, turn)
+    rng = np.random.default_rng(0)
+    by_customer = {}
+    for t, trip in enumerate(pool.customers):
+        for c in trip:
+            by_customer.setdefault(c, []).append(t)
+    conflicts, schedulable, cuts = 0, [], []
+    for _ in range(200):              # random partitions: a random trip for the first customer left, …
+        left, chosen = set(by_customer), []
+        while left:
+            c = min(left)
+            options = [t for t in by_customer[c] if set(pool.customers[t]) <= left]
+            t = int(rng.choice(options))
+            chosen.append(t)
+            left -= set(pool.customers[t])
+        starts = schedule(chosen)
+        if starts is not None:
+            schedulable.append(set(chosen))
+            free = sorted((starts[t], max(starts[t] + dur[t], rel[t]) + turn[0]) for t in chosen)
+            assert all(0 <= starts[t] <= lst[t] and max(starts[t] + dur[t], rel[t]) <= ub for t in chosen)
+            assert max(sum(1 for s, e in free if s <= a < e) for a, _ in free) <= problem.fleet[0].count
+            continue
+        core = schedule.conflict(chosen)
+        assert core is not None and set(core) <= set(chosen)
+        assert schedule(core) is None
+        assert all(schedule([u for u in core if u != t]) is not None for t in core)
+        trips, most = cut_of(core)
+        assert len(set(core) & set(trips)) > most
+        cuts.append((set(trips), most))
+        conflicts += 1
+    assert conflicts and schedulable
+    assert all(len(chosen & trips) <= most for chosen in schedulable for trips, most in cuts)
