@@ -19,6 +19,7 @@ best value.
 
 from __future__ import annotations
 
+import itertools
 import math
 import os
 import time
@@ -387,12 +388,15 @@ def _costs(problem: MultiTripProblem, pool: TripPool) -> tuple[list[int], list[i
     Rounded to the nearest unit; :func:`_unscale` subtracts the rounding from bounds.
     """
     price = problem.energy_cost_per_kwh / J_PER_KWH
-    travel, cost = [], []
-    for customers, duration, energy in zip(pool.customers, pool.duration_s, pool.energy_j):
-        legs = duration - float(problem.service_s[list(customers)].sum())
-        travel.append(int(round(legs * COST_SCALE)))
-        cost.append(int(round((legs + (price * energy if np.isfinite(energy) else 0.0)) * COST_SCALE)))
-    return travel, cost
+    if not len(pool):
+        return [], []
+    sizes = np.fromiter(map(len, pool.customers), dtype=np.int64, count=len(pool))
+    flat = np.fromiter(itertools.chain.from_iterable(pool.customers), dtype=np.int64, count=int(sizes.sum()))
+    service = np.add.reduceat(np.asarray(problem.service_s, dtype=float)[flat], np.cumsum(sizes) - sizes)
+    legs = np.asarray(pool.duration_s, dtype=float) - service
+    energy = np.asarray(pool.energy_j, dtype=float)
+    priced = legs + np.where(np.isfinite(energy), price * np.where(np.isfinite(energy), energy, 0.0), 0.0)
+    return np.rint(legs * COST_SCALE).astype(np.int64).tolist(), np.rint(priced * COST_SCALE).astype(np.int64).tolist()
 
 
 def _unscale(name: str, value: float, problem: MultiTripProblem, n_trips: int) -> float:
@@ -442,16 +446,19 @@ def _scaled_times(problem: MultiTripProblem, pool: TripPool, at_least: int = 0):
     """Per trip in model units (1/:data:`TIME_SCALE` s): duration and release end rounded up, latest
     start down (capped at ``ub``); per class the turnaround; and ``ub``, the horizon (or a bound no
     schedule needs to pass), raised to ``at_least``."""
-    dur = [int(math.ceil(d * TIME_SCALE - 1e-6)) for d in pool.duration_s]
-    rel = [int(math.ceil(r * TIME_SCALE - 1e-6)) if np.isfinite(r) else 0 for r in pool.release_end_s]
+    dur = np.ceil(np.asarray(pool.duration_s, dtype=float) * TIME_SCALE - 1e-6).astype(np.int64)
+    release = np.asarray(pool.release_end_s, dtype=float)
+    finite = np.isfinite(release)
+    rel = np.where(finite, np.ceil(np.where(finite, release, 0.0) * TIME_SCALE - 1e-6), 0).astype(np.int64)
     turn = [int(math.ceil(c.turnaround_s * TIME_SCALE - 1e-6)) for c in problem.fleet]
     if np.isfinite(problem.horizon_s):
         ub = int(math.floor(problem.horizon_s * TIME_SCALE + 1e-6))
     else:
-        ub = int(sum(dur) + max(rel, default=0) + (max(turn, default=0) + 1) * (len(pool) + 1)) + 1
+        ub = int(dur.sum() + rel.max(initial=0) + (max(turn, default=0) + 1) * (len(pool) + 1)) + 1
     ub = max(ub, at_least)
-    lst = [int(math.floor(s * TIME_SCALE + 1e-6)) if s * TIME_SCALE < ub else ub for s in pool.latest_start_s]
-    return dur, rel, lst, turn, ub
+    latest = np.asarray(pool.latest_start_s, dtype=float) * TIME_SCALE
+    lst = np.where(latest < ub, np.floor(np.minimum(latest, ub) + 1e-6), ub).astype(np.int64)
+    return dur.tolist(), rel.tolist(), lst.tolist(), turn, ub
 
 
 def _solve_decomposed(problem: MultiTripProblem, pool: TripPool, time_limit_s: float, t_start: float, seed: int,
@@ -477,9 +484,15 @@ def _solve_decomposed(problem: MultiTripProblem, pool: TripPool, time_limit_s: f
     n = len(pool)
     cls_of = np.asarray(pool.class_index, dtype=int)
     dur, rel, lst, turn, ub = _scaled_times(problem, pool)
-    timed = any(rel[t] > dur[t] for t in range(n)) or any(lst[t] < ub for t in range(n))
+    timed = bool(np.any(np.asarray(rel) > np.asarray(dur)) or np.any(np.asarray(lst) < ub))
+    building = t_start + BUILD_SHARE * time_limit_s
+    unbuilt = PoolSolution(None, False, False, None, ())      # no time left to solve what is built
     model = cp_model.CpModel()
-    x = [model.new_bool_var(f"x{t}") for t in range(n)]
+    x = []
+    for lo in range(0, n, 10_000):
+        if time.perf_counter() > building or stopped(stop):
+            return unbuilt
+        x += [model.new_bool_var(f"x{t}") for t in range(lo, min(n, lo + 10_000))]
     by_customer: dict[int, list[int]] = {}
     for t, trip in enumerate(pool.customers):
         for c in trip:
@@ -492,6 +505,8 @@ def _solve_decomposed(problem: MultiTripProblem, pool: TripPool, time_limit_s: f
             model.add(_weighted(x, dur, members[k], turn[k]) <= cls.count * (ub + turn[k]))
     cut_of = _ConflictCuts(problem, pool, dur, rel, lst, turn)
     coeffs = _additive(problem, pool, dur)
+    if time.perf_counter() > building or stopped(stop):
+        return unbuilt
     solver = cp_model.CpSolver()
     solver.parameters.num_workers = _workers()
     solver.parameters.random_seed = int(seed)
@@ -575,11 +590,18 @@ class _ConflictCuts:
         self.dur, self.rel, self.lst = dur, rel, lst
         self.lst_a = np.asarray(lst)
         # earliest end, turnaround included: a chosen trip occupies a drone over [latest start, this)
-        self.ends_a = np.asarray([max(d, r) + turn[k] for d, r, k in zip(dur, rel, self.cls_of)])
+        self.ends_a = np.maximum(np.asarray(dur), np.asarray(rel)) + np.asarray(turn)[self.cls_of]
         self.customers = pool.customers
-        self.same_set: dict[tuple, list[int]] = {}
-        for t, trip in enumerate(pool.customers):
-            self.same_set.setdefault((int(self.cls_of[t]), frozenset(trip)), []).append(t)
+        self._same_set: dict[tuple, list[int]] | None = None
+
+    @property
+    def same_set(self) -> dict[tuple, list[int]]:
+        """The trips of each (class, customer set), built on first use (no-goods are rare)."""
+        if self._same_set is None:
+            self._same_set = {}
+            for t, trip in enumerate(self.customers):
+                self._same_set.setdefault((int(self.cls_of[t]), frozenset(trip)), []).append(t)
+        return self._same_set
 
     def __call__(self, conflict: list[int]) -> tuple[list[int], int]:
         k = int(self.cls_of[conflict[0]])

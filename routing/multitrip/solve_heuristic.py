@@ -234,6 +234,9 @@ def solve_heuristic(problem: MultiTripProblem, servable: list[int], time_limit_s
     search = Search(problem, servable, seed)
     if pool_time_s > 0:
         enumerate_trips(problem, time_limit_s=pool_time_s, pool=search.pool, stop=stop)
+    # with every non-dominated trip in the pool, recombination is the exact method: it gets more of the time
+    every_trip = pool_time_s > 0 and search.pool.complete and search.pool.exact_pruning
+    every, share = (1, 0.5) if every_trip else (3, 0.25)
     deadline = time.perf_counter() + time_limit_s
     trace = []
     if not servable:
@@ -254,8 +257,8 @@ def solve_heuristic(problem: MultiTripProblem, servable: list[int], time_limit_s
         left = deadline - time.perf_counter()
         if left <= 0.05 or stopped(stop):
             break
-        if stall % 3 == 0 and len(search.pool) > len(best_trips):
-            result = solve_pool(problem, search.pool, min(max(1.0, 0.25 * left), left), seed=seed, hint=best.trips,
+        if stall % every == 0 and len(search.pool) > len(best_trips):
+            result = solve_pool(problem, search.pool, min(max(1.0, share * left), left), seed=seed, hint=best.trips,
                                 stop=stop)
             if result.trips is not None:
                 chosen = _planned(search, result.trips)
@@ -263,6 +266,8 @@ def solve_heuristic(problem: MultiTripProblem, servable: list[int], time_limit_s
                 if plan.key < best.key:
                     best, best_trips = plan, chosen
                     trace.append((time.perf_counter() - t0, best.key))
+                if every_trip and result.optimal:
+                    break                     # optimal over every trip there is: nothing better to find
             search.set_state(best_trips)
         else:
             search.perturb()
