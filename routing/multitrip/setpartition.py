@@ -100,11 +100,8 @@ def solve_pool(problem: MultiTripProblem, pool: TripPool, time_limit_s: float, s
     """Best choice and schedule of trips from ``pool`` within ``time_limit_s``.
 
     Objectives that are sums over trips (:data:`ADDITIVE`) are solved by
-    decomposition (:func:`_solve_decomposed`) within :data:`DECOMPOSED_SHARE`
-    of the time, then, unless that proved the optimum, by the joint model
-    from its best plan (each is faster on some of Cheng et al.'s files);
-    ``decompose=False`` skips the decomposition.  The makespan, the drones
-    used and ``alternative`` go to the joint model.
+    decomposition (:func:`_solve_decomposed`) unless ``decompose`` is False;
+    the makespan, the drones used and ``alternative`` by the joint model.
 
     With ``alternative`` every customer is served by a trip or by it, and the
     makespan covers both (the parallel drone scheduling TSP's joint model).
@@ -113,17 +110,7 @@ def solve_pool(problem: MultiTripProblem, pool: TripPool, time_limit_s: float, s
     """
     t_start = time.perf_counter()
     if decompose and alternative is None and set(problem.objective) <= ADDITIVE:
-        first = _solve_decomposed(problem, pool, DECOMPOSED_SHARE * time_limit_s, t_start, seed, hint, log, stop)
-        left = time_limit_s - (time.perf_counter() - t_start)
-        if first.optimal or first.infeasible or left < 0.1 or stopped(stop):
-            return first
-        second = solve_pool(problem, pool, left, seed, first.trips or hint, log, None, stop, decompose=False)
-        bounds = [b for b in (first.bound, second.bound) if b is not None]
-        keep = second if second.trips is not None and (
-            first.trips is None or _lexicographic(problem, pool, second.trips) <= _lexicographic(problem, pool, first.trips)) \
-            else first
-        return PoolSolution(keep.trips, second.optimal, second.infeasible, max(bounds, default=None),
-                            first.stages + second.stages)
+        return _solve_decomposed(problem, pool, time_limit_s, t_start, seed, hint, log, stop)
     model = cp_model.CpModel()
     n = len(pool)
     covered = pool.covered()
@@ -243,11 +230,6 @@ def solve_pool(problem: MultiTripProblem, pool: TripPool, time_limit_s: float, s
 CONFLICTS_PER_ROUND = 10
 """Unschedulable choices after which a master solve of :func:`_solve_decomposed` stops, to be solved
 again with their cuts."""
-
-DECOMPOSED_SHARE = 0.5
-"""Share of :func:`solve_pool`'s time given to the decomposition before the joint model takes over.
-Set_A1_Cust_35_3 (``travel``): the decomposition proves the optimum in 8 s, the joint model not in
-60 s; Set_A1_Cust_20_5: the joint model in 28 s, the decomposition not in 60 s."""
 
 SCHEDULE_LIMIT_S = 5.0
 """Longest CP-SAT solve of one subproblem of :func:`_solve_decomposed` (a few trips on a few drones)."""
@@ -593,8 +575,9 @@ def _solve_decomposed(problem: MultiTripProblem, pool: TripPool, time_limit_s: f
     return PoolSolution(_assign(problem, pool, best, dur, rel, turn, cls_of), optimal, False, bound, tuple(stages))
 
 
-def _lexicographic(problem: MultiTripProblem, pool: TripPool, trips) -> tuple[int, ...]:
-    """The additive objectives of a plan of pool trips, in model units, in lexicographic order."""
+def additive_value(problem: MultiTripProblem, pool: TripPool, trips) -> tuple[int, ...]:
+    """A plan's objectives (all :data:`ADDITIVE`) in model units, in lexicographic order; its trips
+    must be in ``pool``."""
     dur = _scaled_times(problem, pool)[0]
     coeffs = _additive(problem, pool, dur)
     chosen = [pool.index_of(int(problem.drone_class_index[t.drone]), t.customers) for t in trips]

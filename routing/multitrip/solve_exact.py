@@ -13,12 +13,18 @@ import numpy as np
 
 from truckdrone.routing.multitrip.pool import TripPool, enumerate_trips
 from truckdrone.routing.multitrip.problem import MultiTripProblem
-from truckdrone.routing.multitrip.setpartition import PoolSolution, solve_pool
+from truckdrone.routing.multitrip.setpartition import ADDITIVE, PoolSolution, additive_value, solve_pool
 from truckdrone.routing.multitrip.trips import evaluate_trips
-from truckdrone.routing.stop import StoppingCriterion
+from truckdrone.routing.stop import StoppingCriterion, stopped
 
 ENUMERATION_SHARE = 0.4
 """Largest share of the time limit spent enumerating trips."""
+
+DECOMPOSED_SHARE = 0.5
+"""Share of the solving time given to the decomposition (objectives that are sums over trips) before
+the joint model, started from its best plan, takes the rest.  Each proves optima the other does not
+within a minute: Set_A1_Cust_35_3 (``travel``) the decomposition in 8 s, Set_A1_Cust_20_5 the joint
+model in 28 s; together both within 60 s (12 s and 50 s)."""
 
 
 def solve_exact(problem: MultiTripProblem, time_limit_s: float = 60.0, seed: int = 0, max_trips: int = 2_000_000,
@@ -32,7 +38,19 @@ def solve_exact(problem: MultiTripProblem, time_limit_s: float = 60.0, seed: int
         if data.feasible[0]:
             pool.add(k, trip.customers, data, 0)
     left = max(0.5, time_limit_s - (time.perf_counter() - t0))
-    result = solve_pool(problem, pool, left, seed=seed, hint=hint, stop=stop)
+    if set(problem.objective) <= ADDITIVE:
+        result = solve_pool(problem, pool, DECOMPOSED_SHARE * left, seed=seed, hint=hint, stop=stop)
+        rest = time_limit_s - (time.perf_counter() - t0)
+        if not (result.optimal or result.infeasible) and rest > 0.5 and not stopped(stop):
+            joint = solve_pool(problem, pool, rest, seed=seed, hint=result.trips or hint, stop=stop, decompose=False)
+            keep = joint if joint.trips is not None and (
+                result.trips is None
+                or additive_value(problem, pool, joint.trips) <= additive_value(problem, pool, result.trips)) else result
+            bounds = [b for b in (result.bound, joint.bound) if b is not None]
+            result = PoolSolution(keep.trips, joint.optimal, joint.infeasible, max(bounds, default=None),
+                                  result.stages + joint.stages)
+    else:
+        result = solve_pool(problem, pool, left, seed=seed, hint=hint, stop=stop)
     proven = pool.complete and pool.exact_pruning
     if result.trips is None:
         status = "infeasible" if (result.infeasible and proven) else "unknown"
