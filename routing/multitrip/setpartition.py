@@ -376,7 +376,9 @@ def _objectives(problem: MultiTripProblem, pool: TripPool, x, dur, cmax, used) -
 
 def _additive(problem: MultiTripProblem, pool: TripPool, dur: list[int]) -> dict[str, list[int]]:
     """Per :data:`ADDITIVE` objective, every trip's term in model units."""
-    energy = [int(math.ceil(e * ENERGY_SCALE)) if np.isfinite(e) else 0 for e in pool.energy_j]
+    joules = np.asarray(pool.energy_j, dtype=float)
+    finite = np.isfinite(joules)
+    energy = np.where(finite, np.ceil(np.where(finite, joules, 0.0) * ENERGY_SCALE), 0).astype(np.int64).tolist()
     travel, cost = _costs(problem, pool)
     return {"energy": energy, "energy-cost": energy, "flight_time": list(dur), "travel": travel,
             "travel+energy-cost": cost}
@@ -466,15 +468,14 @@ def _solve_decomposed(problem: MultiTripProblem, pool: TripPool, time_limit_s: f
     """:func:`solve_pool` for objectives that are sums over trips (:data:`ADDITIVE`): a logic-based
     Benders decomposition.
 
-    The master problem chooses the trips (set partitioning, with the joint model's load cut, valid
-    for every schedule; its mandatory-trip cuts are left out: on Set_A1_Cust_35_3 they kept CP-SAT
-    from any useful bound for 30 s, against the optimum in 7 s without them); the subproblem schedules the chosen trips of
-    each class on its drones (the joint model's intervals and cumulative constraint, with a handful
-    of trips).  A choice that cannot be scheduled yields a conflict: a subset of its trips that
-    cannot be scheduled together, shrunk by deletion until every trip in it matters; the cut
-    forbids choosing that subset again, or the subset with any of its trips replaced by one
-    serving the same customers whose interval is no looser (duration and release end no smaller,
-    latest start no later).  A cut removes only unschedulable choices, so the master stays a
+    The master problem chooses the trips (set partitioning with the joint model's load cut, valid
+    for every schedule; its mandatory-trip cuts are not added up front: on Set_A1_Cust_35_3 they
+    kept CP-SAT from any useful bound for 30 s, against the optimum in 7 s without them).  Each
+    choice the master finds is scheduled, class by class, on its drones (the joint model's
+    intervals and cumulative constraint, with a handful of trips).  A choice that cannot be
+    scheduled yields a conflict, shrunk by deletion until every trip in it matters, and its cut
+    (:class:`_ConflictCuts`): the mandatory-trip cut of the time at which all of it flies, else a
+    lifted no-good.  A cut removes only unschedulable choices, so the master stays a
     relaxation: a master optimum that can be scheduled is optimal over the pool, and the master's
     bound is a bound.  A lexicographic objective is solved stage by stage as in the joint model.
     On Cheng et al.'s Set_A1_Cust_35_3 (15 003 trips, objective ``travel``) this proves the optimum
@@ -521,7 +522,10 @@ def _solve_decomposed(problem: MultiTripProblem, pool: TripPool, time_limit_s: f
         if None not in chosen and len(set(chosen)) == len(chosen):
             starts = schedule(chosen)
             if starts is not None:
-                best = ([t in set(chosen) for t in range(n)], starts)
+                flags = [False] * n
+                for t in chosen:
+                    flags[t] = True
+                best = (flags, starts)
     stages, optimal, bound = [], True, None
     n_obj = len(problem.objective)
     for k, name in enumerate(problem.objective):
@@ -575,13 +579,15 @@ def _solve_decomposed(problem: MultiTripProblem, pool: TripPool, time_limit_s: f
     return PoolSolution(_assign(problem, pool, best, dur, rel, turn, cls_of), optimal, False, bound, tuple(stages))
 
 
-def additive_value(problem: MultiTripProblem, pool: TripPool, trips) -> tuple[int, ...]:
-    """A plan's objectives (all :data:`ADDITIVE`) in model units, in lexicographic order; its trips
-    must be in ``pool``."""
-    dur = _scaled_times(problem, pool)[0]
-    coeffs = _additive(problem, pool, dur)
-    chosen = [pool.index_of(int(problem.drone_class_index[t.drone]), t.customers) for t in trips]
-    return tuple(sum(coeffs[name][t] for t in chosen) for name in problem.objective)
+def additive_values(problem: MultiTripProblem, pool: TripPool, plans) -> list[tuple[int, ...]]:
+    """Each plan's objectives (all :data:`ADDITIVE`) in model units, in lexicographic order; the
+    plans' trips must be in ``pool``."""
+    coeffs = _additive(problem, pool, _scaled_times(problem, pool)[0])
+    out = []
+    for trips in plans:
+        chosen = [pool.index_of(int(problem.drone_class_index[t.drone]), t.customers) for t in trips]
+        out.append(tuple(sum(coeffs[name][t] for t in chosen) for name in problem.objective))
+    return out
 
 
 def _value(terms: list[int], flags) -> int:

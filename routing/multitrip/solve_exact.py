@@ -13,7 +13,7 @@ import numpy as np
 
 from truckdrone.routing.multitrip.pool import TripPool, enumerate_trips
 from truckdrone.routing.multitrip.problem import MultiTripProblem
-from truckdrone.routing.multitrip.setpartition import ADDITIVE, PoolSolution, additive_value, solve_pool
+from truckdrone.routing.multitrip.setpartition import ADDITIVE, PoolSolution, additive_values, solve_pool
 from truckdrone.routing.multitrip.trips import evaluate_trips
 from truckdrone.routing.stop import StoppingCriterion, stopped
 
@@ -43,9 +43,11 @@ def solve_exact(problem: MultiTripProblem, time_limit_s: float = 60.0, seed: int
         rest = time_limit_s - (time.perf_counter() - t0)
         if not (result.optimal or result.infeasible) and rest > 0.5 and not stopped(stop):
             joint = solve_pool(problem, pool, rest, seed=seed, hint=result.trips or hint, stop=stop, decompose=False)
-            keep = joint if joint.trips is not None and (
-                result.trips is None
-                or additive_value(problem, pool, joint.trips) <= additive_value(problem, pool, result.trips)) else result
+            if joint.trips is None or result.trips is None:
+                keep = result if joint.trips is None else joint
+            else:
+                ours, theirs = additive_values(problem, pool, [joint.trips, result.trips])
+                keep = joint if ours <= theirs else result
             bounds = [b for b in (result.bound, joint.bound) if b is not None]
             result = PoolSolution(keep.trips, joint.optimal, joint.infeasible, max(bounds, default=None),
                                   result.stages + joint.stages)
