@@ -62,8 +62,7 @@ def relaxed_routes(problem: MultiTripProblem, customers, time_limit_s: float = 1
 
     def callbacks(matrix):
         mat = np.round(matrix).astype(np.int64)
-        sub = mat[np.ix_(node_arr, node_arr)].tolist()
-        return routing.RegisterTransitCallback(lambda i, j: sub[manager.IndexToNode(i)][manager.IndexToNode(j)])
+        return routing.RegisterTransitMatrix(mat[np.ix_(node_arr, node_arr)].tolist())
 
     time_cb, dist_cb = [], []
     for cls in problem.fleet:
@@ -81,11 +80,10 @@ def relaxed_routes(problem: MultiTripProblem, customers, time_limit_s: float = 1
     if any(np.isfinite(limits)):
         routing.AddDimensionWithVehicleTransitAndCapacity(
             [dist_cb[k] for k in v_cls], 0, [int(min(limits[k], 1e9)) for k in v_cls], True, "distance")
-    grams = [int(round(problem.parcel_kg[c] * 1000)) for c in nodes]
-    load_cb = routing.RegisterUnaryTransitCallback(lambda i: grams[manager.IndexToNode(i)])
+    load_cb = routing.RegisterUnaryTransitVector([int(round(problem.parcel_kg[c] * 1000)) for c in nodes])
     routing.AddDimensionWithVehicleCapacity(load_cb, 0, [int(round(min(problem.fleet[k].capacity_kg, 1e6) * 1000)) for k in v_cls],
                                             True, "payload")
-    count_cb = routing.RegisterUnaryTransitCallback(lambda i: 0 if manager.IndexToNode(i) == 0 else 1)
+    count_cb = routing.RegisterUnaryTransitVector([0] + [1] * len(customers))
     routing.AddDimensionWithVehicleCapacity(count_cb, 0, [int(min(problem.fleet[k].max_parcels, 10_000)) for k in v_cls],
                                             True, "parcels")
     for pos, c in enumerate(nodes[1:], start=1):

@@ -224,11 +224,13 @@ class Search:
 
 
 def solve_heuristic(problem: MultiTripProblem, servable: list[int], time_limit_s: float = 30.0, seed: int = 0,
-                    pool_time_s: float = 0.0, stop: StoppingCriterion | None = None):
+                    pool_time_s: float = 0.0, stop: StoppingCriterion | None = None, descents: int | None = None):
     """Best plan found within ``time_limit_s`` (+ ``pool_time_s``); returns (plan, search, trace).
 
     ``pool_time_s`` [s] is spent enumerating trips, shortest first (:func:`enumerate_trips`), into
-    the pool that recombination chooses from.  ``stop``: see :func:`routing.multitrip.solve`.
+    the pool that recombination chooses from.  ``descents``: stop after this many local searches
+    (the exact method's start needs a good plan soon, not the best one).  ``stop``: see
+    :func:`routing.multitrip.solve`.
     """
     t0 = time.perf_counter()
     search = Search(problem, servable, seed)
@@ -255,7 +257,7 @@ def solve_heuristic(problem: MultiTripProblem, servable: list[int], time_limit_s
             trace.append((time.perf_counter() - t0, best.key))
         stall += 1
         left = deadline - time.perf_counter()
-        if left <= 0.05 or stopped(stop):
+        if left <= 0.05 or stopped(stop) or stall == descents:
             break
         if stall % every == 0 and len(search.pool) > len(best_trips):
             result = solve_pool(problem, search.pool, min(max(1.0, share * left), left), seed=seed, hint=best.trips,
