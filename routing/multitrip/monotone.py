@@ -114,7 +114,10 @@ def pruning_rule(problem: MultiTripProblem, class_index: int) -> PruningRule:
     min_power = {}
     for kind, powers in curves.items():
         arr = np.asarray(powers, dtype=float)
-        monotone &= bool(np.all(np.diff(arr, axis=-1) >= -1e-9 * np.abs(arr[..., 1:])) and np.all(arr >= 0))
+        earlier, later = arr[..., :-1], arr[..., 1:]
+        with np.errstate(invalid="ignore"):     # inf (a mass the model cannot fly) after inf is no decrease
+            rising = (later >= earlier) | (earlier - later <= 1e-9 * np.abs(later))
+        monotone &= bool(np.all(rising) and np.all(arr >= 0))
         min_power[kind] = float(max(arr.min(), 0.0) * LOWER_BOUND_MARGIN)
     budget = cls.battery.usable_j * (1.0 if ideal else NONIDEAL_BUDGET_FACTOR)
     return PruningRule(monotone, triangle, float(budget), min_power, triangle and ideal)

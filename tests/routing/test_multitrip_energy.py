@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import itertools
+import warnings
 
 import numpy as np
 import pytest
@@ -67,6 +69,33 @@ def test_monotonicity_is_detected():
     assert not rule.monotone_power and rule.triangle and rule.exact
     lipo = dataclasses.replace(problem.fleet[0], battery=_FakeBattery(problem.fleet[0].battery))
     assert not pruning_rule(dataclasses.replace(problem, fleet=(lipo,)), 0).exact
+
+
+def test_a_power_table_that_ends_in_inf_is_still_monotone():
+    # masses the model cannot fly have infinite power: inf after inf is no decrease
+    problem = generate(5, 1, energy="rh", capacity_kg=3.0)
+    model = problem.fleet[0].model
+    heavy = float(model.total_mass_kg(1.5))
+    capped = dataclasses.replace(problem.fleet[0], model=_capped(model, heavy))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        rule = pruning_rule(dataclasses.replace(problem, fleet=(capped,)), 0)
+    assert rule.monotone_power and rule.exact
+    falling = dataclasses.replace(problem.fleet[0], model=_capped(model, heavy, above=0.0))
+    assert not pruning_rule(dataclasses.replace(problem, fleet=(falling,)), 0).monotone_power
+
+
+def _capped(model, mass_kg: float, above: float = np.inf):
+    """``model`` with power ``above`` over ``mass_kg`` (default inf: it cannot fly that heavy)."""
+
+    class Capped(type(model)):
+        def power_w(self, mass, airspeed_m_s, climb_m_s):
+            power = np.asarray(super().power_w(mass, airspeed_m_s, climb_m_s), dtype=float)
+            return np.where(np.asarray(mass) > mass_kg, above, power)
+
+    capped = copy.copy(model)
+    capped.__class__ = Capped
+    return capped
 
 
 class _FakeBattery:
