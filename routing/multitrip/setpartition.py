@@ -62,6 +62,10 @@ class PoolSolution:
         unit (s, J, drones or $), corrected for the rounding of the model.
     stages : tuple of str
         CP-SAT status name of each stage.
+    near_misses : tuple of tuple of (int, tuple of int)
+        Choices the decomposition found better in its first objective than
+        ``trips`` but could not schedule, best first, each as (class index,
+        customers in order) per trip: starts for a search that repairs them.
     """
 
     trips: tuple[Trip, ...] | None
@@ -69,6 +73,7 @@ class PoolSolution:
     infeasible: bool
     bound: float | None
     stages: tuple[str, ...]
+    near_misses: tuple[tuple[tuple[int, tuple[int, ...]], ...], ...] = ()
 
 
 def _workers() -> int:
@@ -226,6 +231,9 @@ def solve_pool(problem: MultiTripProblem, pool: TripPool, time_limit_s: float, s
         return PoolSolution(None, False, False, None, tuple(stages))
     return PoolSolution(_assign(problem, pool, values, dur, rel, turn, cls_of), optimal, False, bound, tuple(stages))
 
+
+NEAR_MISSES = 3
+"""Unschedulable choices :func:`_solve_decomposed` returns (:attr:`PoolSolution.near_misses`)."""
 
 CONFLICTS_PER_ROUND = 10
 """Unschedulable choices after which a master solve of :func:`_solve_decomposed` stops, to be solved
@@ -527,6 +535,7 @@ def _solve_decomposed(problem: MultiTripProblem, pool: TripPool, time_limit_s: f
                     flags[t] = True
                 best = (flags, starts)
     stages, optimal, bound = [], True, None
+    misses: list[tuple[int, tuple[int, ...]]] = []     # (first objective, chosen trips) of unschedulable choices
     n_obj = len(problem.objective)
     for k, name in enumerate(problem.objective):
         terms = coeffs[name]
@@ -547,6 +556,9 @@ def _solve_decomposed(problem: MultiTripProblem, pool: TripPool, time_limit_s: f
             for flags, starts in seen.schedulable:
                 if best is None or _value(terms, best[0]) > _value(terms, flags):
                     best = (flags, starts)
+            if k == 0:
+                misses += [(sum(terms[t] for t in chosen), tuple(chosen)) for chosen in seen.unschedulable]
+                misses = sorted(set(misses))[:NEAR_MISSES]
             for conflict in seen.conflicts:
                 trips, most = cut_of(conflict)
                 model.add(cp_model.LinearExpr.sum([x[t] for t in trips]) <= most)
@@ -574,9 +586,14 @@ def _solve_decomposed(problem: MultiTripProblem, pool: TripPool, time_limit_s: f
             optimal = False
             break
         model.add(expr <= _value(terms, best[0]))
+    first = coeffs[problem.objective[0]]
+    reached = None if best is None else _value(first, best[0])
+    near = tuple(tuple((int(cls_of[t]), pool.customers[t]) for t in chosen)
+                 for value, chosen in misses if reached is None or value < reached)
     if best is None:
-        return PoolSolution(None, False, False, bound, tuple(stages))
-    return PoolSolution(_assign(problem, pool, best, dur, rel, turn, cls_of), optimal, False, bound, tuple(stages))
+        return PoolSolution(None, False, False, bound, tuple(stages), near)
+    return PoolSolution(_assign(problem, pool, best, dur, rel, turn, cls_of), optimal, False, bound, tuple(stages),
+                        near)
 
 
 def additive_values(problem: MultiTripProblem, pool: TripPool, plans) -> list[tuple[int, ...]]:
@@ -633,13 +650,14 @@ class _ConflictCuts:
 
 
 class _Incumbents(cp_model.CpSolverSolutionCallback):
-    """Every choice the master finds, as it finds it: the schedulable ones (with their starts) and the
-    conflicts of the others (:meth:`_Scheduler.conflict`)."""
+    """Every choice the master finds, as it finds it: the schedulable ones (with their starts), the
+    others' trips and their conflicts (:meth:`_Scheduler.conflict`)."""
 
     def __init__(self, x, schedule: "_Scheduler"):
         super().__init__()
         self.x, self.schedule = x, schedule
         self.schedulable: list[tuple[list[bool], list[int]]] = []
+        self.unschedulable: list[list[int]] = []
         self.conflicts: list[list[int]] = []
         self.last_schedulable = False
         self.unknown = False
@@ -653,6 +671,7 @@ class _Incumbents(cp_model.CpSolverSolutionCallback):
         if starts is not None:
             self.schedulable.append((flags, starts))
             return
+        self.unschedulable.append(chosen)
         conflict = self.schedule.conflict(chosen)
         self.unknown = conflict is None
         if conflict is not None:

@@ -12,6 +12,8 @@ periodic recombination of the trips seen by CP-SAT set partitioning.
    re-ordered optimally (every order up to 6 customers).
 3. When no move improves: every third time, CP-SAT chooses and schedules the
    best plan from all trips seen (:func:`routing.multitrip.setpartition.solve_pool`);
+   the choices it found better but could not schedule are the next starts of
+   the local search, which makes them schedulable (lateness comes first);
    otherwise a ruin-and-recreate perturbation (remove a few related
    customers, reinsert each where it costs least).
 """
@@ -250,6 +252,7 @@ def solve_heuristic(problem: MultiTripProblem, servable: list[int], time_limit_s
     best_trips = list(search.trips)
     trace.append((time.perf_counter() - t0, best.key))
     stall = 0
+    repairs: list[list[PlannedTrip]] = []      # starts the local search makes schedulable
     while time.perf_counter() < deadline and not stopped(stop):
         search.local_search(deadline, stop)
         if search.plan.key < best.key:
@@ -259,7 +262,9 @@ def solve_heuristic(problem: MultiTripProblem, servable: list[int], time_limit_s
         left = deadline - time.perf_counter()
         if left <= 0.05 or stopped(stop) or stall == descents:
             break
-        if stall % every == 0 and len(search.pool) > len(best_trips):
+        if repairs:                           # an unschedulable choice of the last recombination
+            search.set_state(repairs.pop(0))
+        elif stall % every == 0 and len(search.pool) > len(best_trips):
             result = solve_pool(problem, search.pool, min(max(1.0, share * left), left), seed=seed, hint=best.trips,
                                 stop=stop)
             if result.trips is not None:
@@ -270,7 +275,8 @@ def solve_heuristic(problem: MultiTripProblem, servable: list[int], time_limit_s
                     trace.append((time.perf_counter() - t0, best.key))
                 if every_trip and result.optimal:
                     break                     # optimal over every trip there is: nothing better to find
-            search.set_state(best_trips)
+            repairs = [[r.trip for r in search.checker.check(list(miss))] for miss in result.near_misses]
+            search.set_state(repairs.pop(0) if repairs else best_trips)
         else:
             search.perturb()
     return best, search, trace

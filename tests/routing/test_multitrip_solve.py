@@ -5,6 +5,7 @@ from __future__ import annotations
 import dataclasses
 import itertools
 import math
+import time
 
 import numpy as np
 import pytest
@@ -12,6 +13,7 @@ import pytest
 from truckdrone.routing.multitrip import only_customers, servable_customers, solve
 from truckdrone.routing.multitrip.evaluate import trip_energy
 from truckdrone.routing.multitrip.generate import generate
+from truckdrone.routing.multitrip.solve_heuristic import Search
 
 
 def _partitions(items):
@@ -318,3 +320,31 @@ def test_a_conflict_cannot_be_scheduled_and_needs_each_of_its_trips():
         conflicts += 1
     assert conflicts and schedulable
     assert all(len(chosen & trips) <= most for chosen in schedulable for trips, most in cuts)
+
+
+def test_near_misses_are_cheaper_partitions_that_cannot_be_scheduled():
+    """The choices the decomposition returns as near misses serve every customer once, cost less than
+    its optimum, and the joint model finds no schedule for them; the heuristic repairs them."""
+    from truckdrone.routing.multitrip import setpartition
+    from truckdrone.routing.multitrip.pool import TripPool, enumerate_trips
+    from truckdrone.routing.multitrip.trips import evaluate_trips
+
+    problem = _cheng_sample(2, ("travel",))
+    pool = enumerate_trips(problem)
+    result = setpartition.solve_pool(problem, pool, time_limit_s=30)
+    assert result.optimal and result.near_misses
+    best = setpartition.additive_values(problem, pool, [result.trips])[0]
+    coeffs = setpartition._additive(problem, pool, setpartition._scaled_times(problem, pool)[0])["travel"]
+    customers = sorted(c for t in result.trips for c in t.customers)
+    for miss in result.near_misses:
+        assert sorted(c for _, seq in miss for c in seq) == customers
+        assert sum(coeffs[pool.index_of(k, seq)] for k, seq in miss) < best[0]
+        alone = TripPool()
+        for k, seq in miss:
+            alone.add(k, seq, evaluate_trips(problem, k, np.asarray([seq])), 0)
+        assert setpartition.solve_pool(problem, alone, time_limit_s=10, decompose=False).infeasible
+    search = Search(problem, customers, seed=0)
+    search.set_state([r.trip for r in search.checker.check(list(result.near_misses[0]))])
+    assert search.plan.penalty_s > 0
+    search.local_search(deadline=time.perf_counter() + 10)
+    assert search.plan.penalty_s == 0
