@@ -241,7 +241,7 @@ def solve_heuristic(problem: MultiTripProblem, servable: list[int], time_limit_s
     # with every non-dominated trip in the pool, recombination is the exact method: it gets more of the time
     every_trip = pool_time_s > 0 and search.pool.complete and search.pool.exact_pruning
     every, share = (1, 0.5) if every_trip else (3, 0.25)
-    deadline = time.perf_counter() + time_limit_s
+    deadline = t0 + pool_time_s + time_limit_s       # an enumeration that overran its share takes it from the search
     trace = []
     if not servable:
         search.set_state([])
