@@ -275,7 +275,8 @@ def solve_heuristic(problem: MultiTripProblem, servable: list[int], time_limit_s
                     trace.append((time.perf_counter() - t0, best.key))
                 if every_trip and result.optimal:
                     break                     # optimal over every trip there is: nothing better to find
-            repairs = [[r.trip for r in search.checker.check(list(miss))] for miss in result.near_misses]
+            checked = [search.checker.check(list(miss)) for miss in result.near_misses]
+            repairs = [[r.trip for r in rs] for rs in checked if all(r.feasible for r in rs)]
             search.set_state(repairs.pop(0) if repairs else best_trips)
         else:
             search.perturb()
