@@ -38,17 +38,17 @@ HEURISTIC_POOL_SHARE = 0.1
 """Share of the heuristic's time limit spent enumerating trips (by size: one customer, two, …; all of
 them where the time allows) for recombination."""
 
-WARM_START_MAX_S = 1.0
-"""Time the exact method spends on a heuristic plan that starts CP-SAT (instances of more than
-:data:`WARM_START_MIN_CUSTOMERS` customers): at most this, at most half the time limit.  The plan is
-also what the method returns when the pool cannot be solved in time (Set_A1_Cust_45_1 at 5 s:
-177 000 trips)."""
+WARM_START_MAX_S = 3.0
+"""Most time the exact method spends on a heuristic plan that starts CP-SAT (instances of more than
+:data:`WARM_START_MIN_CUSTOMERS` customers), at most half the time limit.  The plan is also what the
+method returns when the pool cannot be solved in time (Set_A1_Cust_45_1 at 5 s: 177 000 trips)."""
 
 WARM_START_MIN_CUSTOMERS = 10
 
 WARM_START_DESCENTS = 1
-"""The warm start stops after this many local searches: a second one rarely changes the hint CP-SAT
-needs, and on 15–20 customers the 3 s it used to take were most of the exact method's time
+"""The warm start stops after this many local searches once its plan is schedulable, from the
+relaxed model's first local optimum: a longer search rarely changes the hint CP-SAT needs, and on
+15–20 customers the full 3 s it used to take were most of the exact method's time
 (Set_A1_Cust_15_1 ``travel``: 3.6 s before, 1.0 s after, CP-SAT's part 0.4–0.7 s)."""
 
 

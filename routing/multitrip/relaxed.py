@@ -43,8 +43,12 @@ def range_limit_m(problem: MultiTripProblem, cls: DroneClass) -> float:
 
 
 def relaxed_routes(problem: MultiTripProblem, customers, time_limit_s: float = 10.0,
-                   trips_per_drone: int | None = None) -> list[tuple[int, int, tuple[int, ...]]]:
-    """Trips of the energy-relaxed routing model as (drone, slot, customers); empty if none found."""
+                   trips_per_drone: int | None = None, guided: bool = True) -> list[tuple[int, int, tuple[int, ...]]]:
+    """Trips of the energy-relaxed routing model as (drone, slot, customers); empty if none found.
+
+    ``guided``: guided local search until ``time_limit_s`` [s]; otherwise the first local optimum
+    (sooner, within the same limit).
+    """
     customers = [int(c) for c in customers]
     if not customers:
         return []
@@ -102,7 +106,8 @@ def relaxed_routes(problem: MultiTripProblem, customers, time_limit_s: float = 1
         tdim.SetGlobalSpanCostCoefficient(100)
     params = pywrapcp.DefaultRoutingSearchParameters()
     params.first_solution_strategy = routing_enums_pb2.FirstSolutionStrategy.PARALLEL_CHEAPEST_INSERTION
-    params.local_search_metaheuristic = routing_enums_pb2.LocalSearchMetaheuristic.GUIDED_LOCAL_SEARCH
+    params.local_search_metaheuristic = (routing_enums_pb2.LocalSearchMetaheuristic.GUIDED_LOCAL_SEARCH if guided
+                                         else routing_enums_pb2.LocalSearchMetaheuristic.GREEDY_DESCENT)
     params.time_limit.FromMilliseconds(max(100, int(time_limit_s * 1000)))
     solution = routing.SolveWithParameters(params)
     if solution is None:

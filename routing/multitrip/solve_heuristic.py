@@ -230,8 +230,9 @@ def solve_heuristic(problem: MultiTripProblem, servable: list[int], time_limit_s
     """Best plan found within ``time_limit_s`` (+ ``pool_time_s``); returns (plan, search, trace).
 
     ``pool_time_s`` [s] is spent enumerating trips, shortest first (:func:`enumerate_trips`), into
-    the pool that recombination chooses from.  ``descents``: stop after this many local searches
-    (the exact method's start needs a good plan soon, not the best one).  ``stop``: see
+    the pool that recombination chooses from.  ``descents``: stop after this many local searches once
+    the best plan is schedulable, and start from the relaxed model's first local optimum (the exact
+    method's start needs a feasible plan soon, not the best one).  ``stop``: see
     :func:`routing.multitrip.solve`.
     """
     t0 = time.perf_counter()
@@ -246,7 +247,7 @@ def solve_heuristic(problem: MultiTripProblem, servable: list[int], time_limit_s
     if not servable:
         search.set_state([])
         return search.plan, search, trace
-    routes = relaxed_routes(problem, servable, time_limit_s=min(0.2 * time_limit_s, 20.0))
+    routes = relaxed_routes(problem, servable, time_limit_s=min(0.2 * time_limit_s, 20.0), guided=descents is None)
     search.set_state(search.repair(routes))
     best = search.plan
     best_trips = list(search.trips)
@@ -260,7 +261,7 @@ def solve_heuristic(problem: MultiTripProblem, servable: list[int], time_limit_s
             trace.append((time.perf_counter() - t0, best.key))
         stall += 1
         left = deadline - time.perf_counter()
-        if left <= 0.05 or stopped(stop) or stall == descents:
+        if left <= 0.05 or stopped(stop) or (descents is not None and stall >= descents and best.penalty_s == 0):
             break
         if repairs:                           # an unschedulable choice of the last recombination
             search.set_state(repairs.pop(0))
