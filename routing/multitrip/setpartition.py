@@ -733,16 +733,23 @@ class _Scheduler:
         if len(trips) <= count:             # a drone each, leaving at once (a later start ends no earlier)
             ok = all(self.lst[t] >= 0 and max(self.dur[t], self.rel[t]) <= self.ub for t in trips)
             return {t: 0 for t in trips} if ok else None
+        # each trip on one drone (the i-th on one of the first i + 1: the drones are alike), no overlap
+        # per drone; with one cumulative constraint instead, 7 trips on 2 drones of Set_A1_Cust_10_3
+        # (objective travel, energy, linear) stayed unproven after 5 s, this proves them in 1 ms
         model = cp_model.CpModel()
-        starts, intervals = {}, []
-        for t in trips:
+        starts, per_drone = {}, [[] for _ in range(count)]
+        for i, t in enumerate(trips):
             s = model.new_int_var(0, max(self.lst[t], 0), "")
             e = model.new_int_var(0, self.ub, "")
-            model.add(e >= s + self.dur[t])
-            model.add(e >= self.rel[t])
-            intervals.append(model.new_interval_var(s, model.new_int_var(self.dur[t] + tk, self.ub + tk, ""), e + tk, ""))
+            model.add_max_equality(e, [s + self.dur[t], self.rel[t]])
+            size = model.new_int_var(self.dur[t] + tk, self.ub + tk, "")
+            on = [model.new_bool_var("") for _ in range(min(i + 1, count))]
+            model.add_exactly_one(on)
+            for d, x in enumerate(on):
+                per_drone[d].append(model.new_optional_interval_var(s, size, e + tk, x, ""))
             starts[t] = s
-        model.add_cumulative(intervals, [1] * len(trips), count)
+        for intervals in per_drone:
+            model.add_no_overlap(intervals)
         solver = cp_model.CpSolver()
         solver.parameters.num_workers = 1
         solver.parameters.catch_sigint_signal = False   # may run in the master's callback thread
