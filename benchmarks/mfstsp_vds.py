@@ -65,6 +65,52 @@ class Run:
     energy_j: float
     mean_speed_loaded_m_s: float | None
     mean_speed_empty_m_s: float | None
+    time_limit_s: float
+    seed: int
+
+    def key(self) -> tuple:
+        """What makes two runs the same run: problem, type, UAVs, policy, time limit, seed."""
+        return (self.problem, self.vehicle, self.uavs, self.policy, self.time_limit_s, self.seed)
+
+
+CSV_NAME = "mfstsp_vds.csv"
+"""The per-run table in ``--out``; rewritten after every run, read back by ``--resume``."""
+
+
+def _optional(text: str, kind):
+    return None if text in ("", "None") else kind(text)
+
+
+def read_runs(path: Path) -> list[Run]:
+    """The runs of an earlier ``mfstsp_vds.csv`` (for ``--resume``).
+
+    Raises
+    ------
+    InputError
+        A column is missing or a value is not a number, naming the file and line.
+    """
+    kinds = {"problem": str, "policy": str, "feasible": lambda s: s == "True"}
+    optional = {"archive_s", "archive_runtime_s", "gap_pct", "mean_speed_loaded_m_s", "mean_speed_empty_m_s"}
+    fields = Run.__dataclass_fields__
+    out = []
+    with open(path, newline="") as fh:
+        reader = csv.DictReader(fh)
+        missing = [f for f in fields if f not in (reader.fieldnames or ())]
+        if missing:
+            raise InputError(f"{path}: line 1: missing column {missing[0]!r} (written by an older version? "
+                             f"run without --resume)")
+        for row in reader:
+            values = {}
+            for name, field in fields.items():
+                text = row[name]
+                kind = kinds.get(name, int if field.type in ("int", int) else float)
+                try:
+                    values[name] = _optional(text, kind) if name in optional else kind(text)
+                except (TypeError, ValueError):
+                    raise InputError(f"{path}: line {reader.line_num}: column {name!r}: not a number: {text!r}") \
+                        from None
+            out.append(Run(**values))
+    return out
 
 
 def read_archive(path: Path) -> dict:
@@ -104,15 +150,19 @@ def _solve_one(job) -> Run:
     return Run(folder.name, size, vehicle, uavs, policy, ms, bool(ev is not None and ev.feasible),
                ref[0] if ref else None, ref[1] if ref else None, gap, runtime, len(sorties),
                float(ev.energy_j) if ev is not None else math.nan,
-               statistics.fmean(loaded) if loaded else None, statistics.fmean(empty) if empty else None)
+               statistics.fmean(loaded) if loaded else None, statistics.fmean(empty) if empty else None,
+               time_limit, seed)
 
 
 def run(sizes=(10, 25, 50, 100), vehicles=(101, 102, 103, 104), uavs=(1, 2, 3, 4), policies=POLICIES,
         time_limit_s=None, out: Path | None = None, quick: bool = False, data=None, workers: int = 2, seed: int = 0,
-        max_problems: int | None = None) -> list[Run]:
+        max_problems: int | None = None, resume: bool = False) -> list[Run]:
     """Run the benchmark; returns the runs and writes the CSV and markdown files to ``out`` (if given).
 
     ``quick``: 2 problems per size, vehicles 102 and 104, 2 UAVs, time limits a fifth of the default.
+    The CSV in ``out`` is rewritten after every run, so an interrupted study keeps what it finished;
+    ``resume`` reads it first and runs only the jobs it does not hold (same problem, type, UAVs, policy,
+    time limit and seed).  The runs returned and tabulated are the jobs asked for, old and new.
     """
     if workers < 1:
         raise InputError(f"--workers: expected a positive integer, got {workers}")
@@ -136,7 +186,23 @@ def run(sizes=(10, 25, 50, 100), vehicles=(101, 102, 103, 104), uavs=(1, 2, 3, 4
                 for k in uavs:
                     for policy in policies:
                         jobs.append((f, size, v, k, policy, limit, seed, archive))
-    runs = map_jobs(_solve_one, jobs, workers, desc="mfstsp-vds")
+    done: dict[tuple, Run] = {}
+    if resume and out is not None and (Path(out) / CSV_NAME).exists():
+        done = {r.key(): r for r in read_runs(Path(out) / CSV_NAME)}
+    wanted = [(f.name, v, k, policy, limit, seed) for f, size, v, k, policy, limit, seed, _ in jobs]
+    todo = [job for job, key in zip(jobs, wanted) if key not in done]
+    finished = dict(done)
+
+    def save(r: Run) -> None:
+        finished[r.key()] = r
+        if out is not None:
+            write_csv(list(finished.values()), Path(out))
+
+    if done:
+        print(f"mfstsp-vds: {len(jobs) - len(todo)} of {len(jobs)} runs read from {Path(out) / CSV_NAME}",
+              file=sys.stderr)
+    map_jobs(_solve_one, todo, workers, desc="mfstsp-vds", each=save)
+    runs = [finished[key] for key in wanted]
     if out is not None:
         write(runs, Path(out))
     return runs
@@ -185,15 +251,19 @@ def _fmt(x, digits=2):
     return str(x)
 
 
-def write(runs: list[Run], out: Path) -> None:
-    """``mfstsp_vds.csv`` (one row per run) and ``mfstsp_vds.md`` (policies side by side per cell)."""
+def write_csv(runs: list[Run], out: Path) -> None:
+    """``mfstsp_vds.csv`` in ``out``: one row per run."""
     out.mkdir(parents=True, exist_ok=True)
-    fields = list(Run.__dataclass_fields__)
-    with open_output(out / "mfstsp_vds.csv", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=fields)
+    with open_output(out / CSV_NAME, newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(Run.__dataclass_fields__))
         w.writeheader()
         for r in runs:
             w.writerow(asdict(r))
+
+
+def write(runs: list[Run], out: Path) -> None:
+    """``mfstsp_vds.csv`` (one row per run) and ``mfstsp_vds.md`` (policies side by side per cell)."""
+    write_csv(runs, out)
     by_cell: dict[tuple, dict] = {}
     for c in cells(runs):
         by_cell.setdefault((c["customers"], c["vehicle"], c["uavs"]), {})[c["policy"]] = c
@@ -241,12 +311,14 @@ def main(argv=None) -> int:
     ap.add_argument("--problems", type=int, default=None, help="at most this many problems per size")
     ap.add_argument("--workers", type=int, default=min(2, os.cpu_count() or 1))
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--resume", action="store_true",
+                    help=f"keep the runs already in --out's {CSV_NAME} and run only the others")
     add_data_argument(ap)
     ap.add_argument("--out", type=Path, default=Path("benchmarks/out/mfstsp-vds"))
     args = ap.parse_args(argv)
     try:
         runs = run(args.sizes, args.vehicles, args.uavs, args.policies, args.time_limit, args.out, args.quick,
-                   args.data, args.workers, args.seed, args.problems)
+                   args.data, args.workers, args.seed, args.problems, args.resume)
     except InputError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2

@@ -62,3 +62,25 @@ def test_archived_maximum_at_40_m_s_is_optimal_for_10_customers():
             res = solve(read_problem(folder, 104, k, speeds="maximum"), MaxRuntime(120), method="exact")
             assert res.status == "optimal", (folder.name, k)
             assert res.objective_s == pytest.approx(archive[(folder.name, 104, k, "maximum")][0], abs=1e-3)
+
+
+def test_resume_keeps_finished_runs_and_runs_only_the_rest(tmp_path, monkeypatch):
+    first = mfstsp_vds.run(quick=True, out=tmp_path, workers=1, policies=("maximum",))
+    assert [r.key() for r in mfstsp_vds.read_runs(tmp_path / mfstsp_vds.CSV_NAME)] == [r.key() for r in first]
+    solved = []
+    real = mfstsp_vds._solve_one
+    monkeypatch.setattr(mfstsp_vds, "_solve_one", lambda job: solved.append(job[4]) or real(job))
+    both = mfstsp_vds.run(quick=True, out=tmp_path, workers=1, policies=("maximum", "variable"), resume=True)
+    assert solved == ["variable"] * len(first)            # the maximum runs were read, not solved again
+    assert [r for r in both if r.policy == "maximum"] == first
+    assert len(mfstsp_vds.read_runs(tmp_path / mfstsp_vds.CSV_NAME)) == 2 * len(first)
+
+
+def test_resume_names_the_line_of_a_bad_row(tmp_path):
+    mfstsp_vds.run(quick=True, out=tmp_path, workers=1, policies=("maximum",), vehicles=(104,))
+    path = tmp_path / mfstsp_vds.CSV_NAME
+    lines = path.read_text().splitlines()
+    lines[1] = lines[1].replace(",104,", ",type-4,", 1)
+    path.write_text("\n".join(lines) + "\n")
+    with pytest.raises(mfstsp_vds.InputError, match=r"mfstsp_vds.csv: line 2: column 'vehicle'"):
+        mfstsp_vds.run(quick=True, out=tmp_path, workers=1, policies=("maximum",), vehicles=(104,), resume=True)
