@@ -19,6 +19,8 @@ import math
 import time
 from dataclasses import replace
 
+import numpy as np
+
 from truckdrone.energy.errors import InputError
 from truckdrone.routing import pdstsp
 from truckdrone.routing.evaluate import evaluate
@@ -31,6 +33,7 @@ from truckdrone.routing.problem import Problem
 from truckdrone.routing.result import Result
 from truckdrone.routing.solution import Solution
 from truckdrone.routing.sortie_table import sortie_table
+from truckdrone.routing.speeds import leg_speeds
 from truckdrone.routing.stop import MaxRuntime, Phase, StoppingCriterion
 from truckdrone.routing.views import based_part, lift_trips
 
@@ -143,7 +146,8 @@ def _chosen_speeds(problem: Problem, stop: StoppingCriterion, seed: int, initial
     initial speed sets play the same part).  It keeps the better of these
     plans under the chosen policy and searches on from it for the rest of the
     run.  A plan at fixed speeds is a plan at chosen ones, so the result is
-    never worse than its starts.
+    never worse than its starts.  When every leg's maximum-range speed is the
+    maximum (a slow type), the two starts are one problem, searched once.
     """
     started = time.perf_counter()
     stop.start()
@@ -155,7 +159,7 @@ def _chosen_speeds(problem: Problem, stop: StoppingCriterion, seed: int, initial
     for policy in SPEED_STARTS:
         fixed = problem.with_speed_policy(policy)
         kept = sum(int(sortie_table(fixed, t).candidate.sum()) for t in _carried_types(fixed))
-        if policy == "maximum" and kept < 0.5 * chosen:
+        if policy == "maximum" and (kept < 0.5 * chosen or _range_is_maximum(problem)):
             continue
         phase = Phase(stop, begin, begin + START_SHARE)
         begin += START_SHARE
@@ -179,6 +183,16 @@ def _chosen_speeds(problem: Problem, stop: StoppingCriterion, seed: int, initial
     iterations = sum(r.statistics.iterations for r in runs) + final.statistics.iterations
     return replace(final, runtime_s=time.perf_counter() - started,
                    statistics=replace(final.statistics, iterations=iterations))
+
+
+def _range_is_maximum(problem: Problem) -> bool:
+    """Whether every carried type's maximum-range speed is its maximum speed (to 1 ppm, the tolerance of
+    the speed search), empty and with any parcel."""
+    payloads = np.unique(np.concatenate([[0.0], np.asarray(problem.parcel_kg, dtype=float)]))
+    for dtype in _carried_types(problem.with_speed_policy("maximum-range")):
+        if not np.all(leg_speeds(dtype, payloads) >= dtype.speeds.max_m_s * (1 - 1e-6)):
+            return False
+    return True
 
 
 def _carried_types(problem: Problem) -> list:

@@ -39,6 +39,15 @@ CANDIDATES_SCHEDULED = 6
 NEIGHBOURS = 12
 """Customers considered for swaps with a given customer."""
 
+START_SHARE, START_MAX_S = 0.2, 20.0
+"""Share of the search time (and most seconds) the energy-relaxed OR-Tools start may take."""
+
+RECOMBINE_EVERY, RECOMBINE_SHARE = 3, 0.25
+"""Recombination after every third local search, with this share of the time left."""
+
+RECOMBINE_EXACT_EVERY, RECOMBINE_EXACT_SHARE = 1, 0.5
+"""The same when the pool holds every non-dominated trip (recombination is then exact)."""
+
 
 class Search:
     """State and moves of the trip-based local search."""
@@ -241,13 +250,15 @@ def solve_heuristic(problem: MultiTripProblem, servable: list[int], time_limit_s
         enumerate_trips(problem, time_limit_s=pool_time_s, pool=search.pool, stop=stop)
     # with every non-dominated trip in the pool, recombination is the exact method: it gets more of the time
     every_trip = pool_time_s > 0 and search.pool.complete and search.pool.exact_pruning
-    every, share = (1, 0.5) if every_trip else (3, 0.25)
+    every, share = ((RECOMBINE_EXACT_EVERY, RECOMBINE_EXACT_SHARE) if every_trip
+                    else (RECOMBINE_EVERY, RECOMBINE_SHARE))
     deadline = t0 + pool_time_s + time_limit_s       # an enumeration that overran its share takes it from the search
     trace = []
     if not servable:
         search.set_state([])
         return search.plan, search, trace
-    routes = relaxed_routes(problem, servable, time_limit_s=min(0.2 * time_limit_s, 20.0), guided=descents is None)
+    routes = relaxed_routes(problem, servable, time_limit_s=min(START_SHARE * time_limit_s, START_MAX_S),
+                            guided=descents is None)
     search.set_state(search.repair(routes))
     best = search.plan
     best_trips = list(search.trips)

@@ -281,3 +281,15 @@ def test_exact_proves_what_the_speed_grid_loses():
 
 
 STOPS6 = [np.array([0, 0, 1, 2]), np.array([1, 2, 3, 4]), np.array([2, 3, 4, 7])]
+
+
+def test_a_slow_type_searches_one_fixed_speed_start():
+    """Capped at 10 m/s, every leg's maximum-range speed is the maximum: the two starts are one problem."""
+    from truckdrone.routing.solve import _range_is_maximum
+    model = raj_murray_model()
+    slow = one_sortie_problem(model, 1800.0, 1000.0, 3 * LB, high=10.0)
+    fast = one_sortie_problem(model, 1800.0, 1000.0, 3 * LB, high=40.0)
+    assert _range_is_maximum(slow) and not _range_is_maximum(fast)
+    capped = policy_speeds(slow.with_speed_policy("maximum-range"), slow.carried[0].type.with_speed_policy(
+        "maximum-range"), STOPS)
+    assert np.allclose(capped, 10.0, rtol=1e-6)
