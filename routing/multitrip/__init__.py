@@ -49,7 +49,8 @@ WARM_START_DESCENTS = 1
 """The warm start stops after this many local searches once its plan is schedulable, from the
 relaxed model's first local optimum: a longer search rarely changes the hint CP-SAT needs, and on
 15–20 customers the full 3 s it used to take were most of the exact method's time
-(Set_A1_Cust_15_1 ``travel``: 3.6 s before, 1.0 s after, CP-SAT's part 0.4–0.7 s)."""
+(Set_A1_Cust_15_1 ``travel``: 3.6 s in all with the 3-s start, CP-SAT's part 0.4–0.7 s; the start now
+takes 0.17–0.21 s)."""
 
 
 def servable_customers(problem: MultiTripProblem) -> tuple[list[int], list[int]]:
