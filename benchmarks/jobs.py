@@ -21,19 +21,15 @@ def iter_jobs(fn: Callable, jobs: Sequence, workers: int) -> Iterator:
         yield fn(job)
 
 
-def map_jobs(fn: Callable, jobs: Sequence, workers: int, desc: str | None = None,
-             each: Callable | None = None) -> list:
+def map_jobs(fn: Callable, jobs: Sequence, workers: int, desc: str | None = None) -> list:
     """``fn`` over ``jobs`` in order, on ``workers`` processes (one: in this process).
 
     With ``desc``, a line ``[elapsed] desc: k/N runs`` on stderr every :data:`PROGRESS_S` seconds and at the end.
-    ``each`` is called with every result as it comes (e.g. to save the rows done so far).
     """
     out = []
     started = shown = time.perf_counter()
     for result in iter_jobs(fn, jobs, workers):
         out.append(result)
-        if each is not None:
-            each(result)
         now = time.perf_counter()
         if desc is not None and (now - shown >= PROGRESS_S or len(out) == len(jobs)):
             shown = now

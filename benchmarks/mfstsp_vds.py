@@ -6,14 +6,11 @@ packaged sample), vehicle type (maximum speeds 10–40 m/s), UAV count and speed
 policy (``maximum``, ``maximum-range``, ``variable``): our makespan (every plan
 checked by :func:`routing.evaluate.evaluate` at the speeds it names), the
 archived objective of the same policy (``performance_summary_archive.csv``),
-the gap, the run time, the energy and the mean leg speeds.  Writes
-``mfstsp_vds.csv`` (one row per run) and ``mfstsp_vds.md`` (one row per
-(customers, type, UAVs) with the three policies side by side) into ``--out``.
-
-``--study`` adds the speed counterpart of ``model-routes``
-(:mod:`benchmarks.speed_models`): plans under each energy model with a power
-curve, their chosen speeds against payload and leg length, and how each
-model judges the others' plans.
+the gap, the run time, the energy and the mean leg speeds.  The runs go
+through the sweep runner (:mod:`benchmarks.sweep`: resumable, a local pool or
+Dask), which appends each to ``mfstsp_vds.csv`` as it ends; ``mfstsp_vds.md``
+has one row per (customers, type, UAVs) with the three policies side by side.
+The speed counterpart of ``model-routes`` is :mod:`benchmarks.speed_models`.
 
     python -m truckdrone.benchmarks.mfstsp_vds --quick
     python -m truckdrone.benchmarks.mfstsp_vds --data DIR --sizes 10,25,50,100 --problems 2
@@ -21,22 +18,22 @@ model judges the others' plans.
 
 from __future__ import annotations
 
-import argparse
 import csv
 import math
-import os
 import statistics
 import sys
 import time
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 from pathlib import Path
 
-from truckdrone.benchmarks.data import add_data_argument, require
-from truckdrone.benchmarks.index import write_index
-from truckdrone.benchmarks.jobs import map_jobs
+import pandas as pd
+
+from truckdrone.benchmarks.cli import benchmark_main
+from truckdrone.benchmarks.data import require
 from truckdrone.benchmarks.mfstsp_archive import problems_by_size
+from truckdrone.benchmarks.sweep import run_sweep
 from truckdrone.energy.errors import InputError
-from truckdrone.instances.atomic import open_output, write_text_atomic
+from truckdrone.instances.atomic import write_text_atomic
 
 POLICIES = ("maximum", "maximum-range", "variable")
 """The archived speed policies."""
@@ -48,13 +45,15 @@ DEFAULT_TIME_LIMIT_S = {10: 3.0, 25: 20.0, 50: 40.0, 100: 45.0}
 
 @dataclass
 class Run:
-    """One benchmark run."""
+    """One benchmark run, with the archived run of the same problem, type, UAVs and policy."""
 
     problem: str
     customers: int
     vehicle: int
     uavs: int
     policy: str
+    time_limit_s: float
+    seed: int
     makespan_s: float
     feasible: bool
     archive_s: float | None
@@ -65,52 +64,14 @@ class Run:
     energy_j: float
     mean_speed_loaded_m_s: float | None
     mean_speed_empty_m_s: float | None
-    time_limit_s: float
-    seed: int
-
-    def key(self) -> tuple:
-        """What makes two runs the same run: problem, type, UAVs, policy, time limit, seed."""
-        return (self.problem, self.vehicle, self.uavs, self.policy, self.time_limit_s, self.seed)
 
 
 CSV_NAME = "mfstsp_vds.csv"
-"""The per-run table in ``--out``; rewritten after every run, read back by ``--resume``."""
+"""The sweep's table in the output folder: one row per run, appended as each run ends."""
 
-
-def _optional(text: str, kind):
-    return None if text in ("", "None") else kind(text)
-
-
-def read_runs(path: Path) -> list[Run]:
-    """The runs of an earlier ``mfstsp_vds.csv`` (for ``--resume``).
-
-    Raises
-    ------
-    InputError
-        A column is missing or a value is not a number, naming the file and line.
-    """
-    kinds = {"problem": str, "policy": str, "feasible": lambda s: s == "True"}
-    optional = {"archive_s", "archive_runtime_s", "gap_pct", "mean_speed_loaded_m_s", "mean_speed_empty_m_s"}
-    fields = Run.__dataclass_fields__
-    out = []
-    with open(path, newline="") as fh:
-        reader = csv.DictReader(fh)
-        missing = [f for f in fields if f not in (reader.fieldnames or ())]
-        if missing:
-            raise InputError(f"{path}: line 1: missing column {missing[0]!r} (written by an older version? "
-                             f"run without --resume)")
-        for row in reader:
-            values = {}
-            for name, field in fields.items():
-                text = row[name]
-                kind = kinds.get(name, int if field.type in ("int", int) else float)
-                try:
-                    values[name] = _optional(text, kind) if name in optional else kind(text)
-                except (TypeError, ValueError):
-                    raise InputError(f"{path}: line {reader.line_num}: column {name!r}: not a number: {text!r}") \
-                        from None
-            out.append(Run(**values))
-    return out
+RESULTS = ("makespan_s", "feasible", "runtime_s", "drone_customers", "energy_j", "mean_speed_loaded_m_s",
+           "mean_speed_empty_m_s")
+"""The columns :func:`task` adds to a case's parameters."""
 
 
 def read_archive(path: Path) -> dict:
@@ -130,42 +91,104 @@ def read_archive(path: Path) -> dict:
     return out
 
 
-def _solve_one(job) -> Run:
-    folder, size, vehicle, uavs, policy, time_limit, seed, archive = job
+def case_table(jobs: list[tuple], time_limit_for, seed: int) -> pd.DataFrame:
+    """One sweep case per (problem folder, customers, type, UAVs, policy); the id also names the time limit and
+    the seed, so that a second run into the same folder skips what is done and runs anything new."""
+    rows = []
+    for folder, size, vehicle, uavs, policy in jobs:
+        limit = float(time_limit_for(size))
+        rows.append({"case_id": f"{folder.name}/{vehicle}/{uavs}/{policy}/seed={seed}/limit={limit:g}s",
+                     "path": str(folder), "problem": folder.name, "customers": int(size), "vehicle": int(vehicle),
+                     "uavs": int(uavs), "policy": policy, "time_limit_s": limit, "seed": int(seed)})
+    return pd.DataFrame(rows, columns=["case_id", "path", "problem", "customers", "vehicle", "uavs", "policy",
+                                       "time_limit_s", "seed"])
+
+
+def task(params: dict) -> list[dict]:
+    """Solve one case; the plan is re-checked by :func:`routing.evaluate.evaluate` at the speeds it names."""
     from truckdrone.instances.mfstsp_vds import read_problem
+    from truckdrone.routing.evaluate import evaluate
     from truckdrone.routing.solve import solve
     from truckdrone.routing.stop import MaxRuntime
 
     started = time.perf_counter()
-    problem = read_problem(folder, vehicle, uavs, speeds=policy)
-    res = solve(problem, stop=MaxRuntime(time_limit), seed=seed)
+    problem = read_problem(Path(params["path"]), int(params["vehicle"]), int(params["uavs"]), speeds=params["policy"])
+    res = solve(problem, stop=MaxRuntime(float(params["time_limit_s"])), seed=int(params["seed"]))
     runtime = time.perf_counter() - started
-    ref = archive.get((folder.name, vehicle, uavs, policy))
-    ms = res.objective_s
-    ev = res.evaluation
+    ev = evaluate(problem, res.solution) if res.solution is not None else None
     sorties = ev.schedule.sorties if ev is not None and ev.schedule is not None else ()
     loaded = [t.speeds_m_s[0] for t in sorties]
     empty = [t.speeds_m_s[-1] for t in sorties]
-    gap = None if ref is None or not math.isfinite(ms) else 100.0 * (ms - ref[0]) / ref[0]
-    return Run(folder.name, size, vehicle, uavs, policy, ms, bool(ev is not None and ev.feasible),
-               ref[0] if ref else None, ref[1] if ref else None, gap, runtime, len(sorties),
-               float(ev.energy_j) if ev is not None else math.nan,
-               statistics.fmean(loaded) if loaded else None, statistics.fmean(empty) if empty else None,
-               time_limit, seed)
+    return [{"makespan_s": ev.makespan_s if ev is not None else math.inf,
+             "feasible": bool(ev is not None and ev.feasible), "runtime_s": runtime,
+             "drone_customers": len(sorties), "energy_j": float(ev.energy_j) if ev is not None else math.nan,
+             "mean_speed_loaded_m_s": statistics.fmean(loaded) if loaded else None,
+             "mean_speed_empty_m_s": statistics.fmean(empty) if empty else None}]
 
 
-def run(sizes=(10, 25, 50, 100), vehicles=(101, 102, 103, 104), uavs=(1, 2, 3, 4), policies=POLICIES,
-        time_limit_s=None, out: Path | None = None, quick: bool = False, data=None, workers: int = 2, seed: int = 0,
-        max_problems: int | None = None, resume: bool = False) -> list[Run]:
-    """Run the benchmark; returns the runs and writes the CSV and markdown files to ``out`` (if given).
+def validate(params: dict, rows: list[dict]) -> None:
+    """The plan passed the independent evaluator."""
+    if not all(str(r["feasible"]) == "True" for r in rows):
+        raise AssertionError(f"{params['case_id']}: the evaluator rejected the plan")
 
-    ``quick``: 2 problems per size, vehicles 102 and 104, 2 UAVs, time limits a fifth of the default.
-    The CSV in ``out`` is rewritten after every run, so an interrupted study keeps what it finished;
-    ``resume`` reads it first and runs only the jobs it does not hold (same problem, type, UAVs, policy,
-    time limit and seed).  The runs returned and tabulated are the jobs asked for, old and new.
+
+_KINDS = {"problem": str, "policy": str, "customers": int, "vehicle": int, "uavs": int, "seed": int,
+          "drone_customers": int, "feasible": lambda x: str(x) == "True"}
+_OPTIONAL = ("mean_speed_loaded_m_s", "mean_speed_empty_m_s")
+
+
+def paired_run(row: dict, archive: dict, source: Path | str = CSV_NAME) -> Run:
+    """A row of the sweep's CSV as a :class:`Run`, paired with its archived run (:func:`read_archive`).
+
+    Raises
+    ------
+    InputError
+        A column is missing or holds no number, naming ``source``, the case and the column.
     """
-    if workers < 1:
-        raise InputError(f"--workers: expected a positive integer, got {workers}")
+    values = {}
+    for name in ("problem", "customers", "vehicle", "uavs", "policy", "time_limit_s", "seed", *RESULTS):
+        x = row.get(name)
+        try:
+            if name in _OPTIONAL:
+                values[name] = None if x is None or (isinstance(x, float) and math.isnan(x)) else float(x)
+            else:
+                values[name] = _KINDS.get(name, float)(x)
+        except (TypeError, ValueError):
+            raise InputError(f"{source}: case {row.get('case_id')!r}: column {name!r}: "
+                             f"{'missing' if x is None else f'not a number: {x!r}'}") from None
+    ref = archive.get((values["problem"], values["vehicle"], values["uavs"], values["policy"]))
+    ms = values["makespan_s"]
+    gap = None if ref is None or not math.isfinite(ms) else 100.0 * (ms - ref[0]) / ref[0]
+    return Run(**values, archive_s=ref[0] if ref else None, archive_runtime_s=ref[1] if ref else None, gap_pct=gap)
+
+
+def run(out_dir="benchmarks/out/mfstsp-vds", quick: bool = False, workers: int = 1, executor: str = "local",
+        scheduler: str | None = None, data=None, sizes=(10, 25, 50, 100), vehicles=(101, 102, 103, 104),
+        uavs=(1, 2, 3, 4), policies=POLICIES, time_limit_s: float | None = None, seed: int = 0,
+        max_problems: int | None = None) -> dict:
+    """Run the benchmark through the sweep runner (resumable), write the CSV and the markdown table.
+
+    Parameters
+    ----------
+    data : path, optional
+        The folder holding ``mfstsp_vds/`` (default ``$TRUCKDRONE_DATA``; ``quick`` without it: the packaged
+        sample).
+    sizes, vehicles, uavs, policies : sequences
+        The cells: customers, UAV types, UAVs per truck, speed policies of :data:`POLICIES`.
+    time_limit_s : float, optional
+        Search time per run [s] (default :data:`DEFAULT_TIME_LIMIT_S` by size).
+    max_problems : int, optional
+        At most this many problems per size.
+
+    ``quick``: 2 problems per size, vehicles 102 and 104, 2 UAVs, time limits a fifth of the default.  An
+    interrupted study keeps every run it finished, and running it again into the same folder runs only
+    the others (same problem, type, UAVs, policy, time limit and seed).
+
+    Returns
+    -------
+    dict
+        Paths of the outputs, the number of runs and of feasible plans, and :func:`targets`.
+    """
     for p in policies:
         if p not in POLICIES:
             raise InputError(f"--policies: unknown policy {p!r}; archived policies are {', '.join(POLICIES)}")
@@ -178,34 +201,22 @@ def run(sizes=(10, 25, 50, 100), vehicles=(101, 102, 103, 104), uavs=(1, 2, 3, 4
         max_problems = max_problems or 2
         vehicles = [v for v in vehicles if v in (102, 104)] or list(vehicles)[:1]
         uavs = [k for k in uavs if k == 2] or list(uavs)[:1]
-    jobs = []
-    for size in sizes:
-        limit = time_limit_s if time_limit_s is not None else DEFAULT_TIME_LIMIT_S.get(size, 10.0) / (5 if quick else 1)
-        for f in by_size.get(size, [])[:max_problems]:
-            for v in vehicles:
-                for k in uavs:
-                    for policy in policies:
-                        jobs.append((f, size, v, k, policy, limit, seed, archive))
-    done: dict[tuple, Run] = {}
-    if resume and out is not None and (Path(out) / CSV_NAME).exists():
-        done = {r.key(): r for r in read_runs(Path(out) / CSV_NAME)}
-    wanted = [(f.name, v, k, policy, limit, seed) for f, size, v, k, policy, limit, seed, _ in jobs]
-    todo = [job for job, key in zip(jobs, wanted) if key not in done]
-    finished = dict(done)
+    jobs = [(f, size, v, k, policy) for size in sizes for f in by_size.get(size, [])[:max_problems]
+            for v in vehicles for k in uavs for policy in policies]
 
-    def save(r: Run) -> None:
-        finished[r.key()] = r
-        if out is not None:
-            write_csv(list(finished.values()), Path(out))
+    def limit(size: int) -> float:
+        if time_limit_s is not None:
+            return time_limit_s
+        return DEFAULT_TIME_LIMIT_S.get(size, 10.0) / (5 if quick else 1)
 
-    if done:
-        print(f"mfstsp-vds: {len(jobs) - len(todo)} of {len(jobs)} runs read from {Path(out) / CSV_NAME}",
-              file=sys.stderr)
-    map_jobs(_solve_one, todo, workers, desc="mfstsp-vds", each=save)
-    runs = [finished[key] for key in wanted]
-    if out is not None:
-        write(runs, Path(out))
-    return runs
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    table = run_sweep(case_table(jobs, limit, seed), task, out / CSV_NAME, validate=validate, workers=workers,
+                      executor=executor, scheduler=scheduler, desc="mfstsp-vds")
+    runs = [paired_run(row, archive, out / CSV_NAME) for row in table.to_dict("records")]
+    write(runs, out)
+    return {"csv": str(out / CSV_NAME), "report": str(out / "mfstsp_vds.md"), "runs": len(runs),
+            "feasible": sum(r.feasible for r in runs), "targets": targets(runs)}
 
 
 def cells(runs: list[Run]) -> list[dict]:
@@ -251,19 +262,8 @@ def _fmt(x, digits=2):
     return str(x)
 
 
-def write_csv(runs: list[Run], out: Path) -> None:
-    """``mfstsp_vds.csv`` in ``out``: one row per run."""
-    out.mkdir(parents=True, exist_ok=True)
-    with open_output(out / CSV_NAME, newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=list(Run.__dataclass_fields__))
-        w.writeheader()
-        for r in runs:
-            w.writerow(asdict(r))
-
-
 def write(runs: list[Run], out: Path) -> None:
-    """``mfstsp_vds.csv`` (one row per run) and ``mfstsp_vds.md`` (policies side by side per cell)."""
-    write_csv(runs, out)
+    """``mfstsp_vds.md`` in ``out``: the policies side by side per (customers, type, UAVs), and the targets."""
     by_cell: dict[tuple, dict] = {}
     for c in cells(runs):
         by_cell.setdefault((c["customers"], c["vehicle"], c["uavs"]), {})[c["policy"]] = c
@@ -300,31 +300,24 @@ def _ints(text: str) -> list[int]:
     return [int(x) for x in text.split(",") if x.strip()]
 
 
+def _extend(parser) -> None:
+    parser.add_argument("--sizes", type=_ints, default=[10, 25, 50, 100], help="customers per problem")
+    parser.add_argument("--vehicles", type=_ints, default=[101, 102, 103, 104], help="UAV types (vehicle files)")
+    parser.add_argument("--uavs", type=_ints, default=[1, 2, 3, 4], help="UAVs on the truck")
+    parser.add_argument("--policies", default=",".join(POLICIES), help="comma-separated archived speed policies")
+    parser.add_argument("--time-limit", type=float, default=None, help="search time per run [s] (default by size)")
+    parser.add_argument("--problems", type=int, default=None, help="at most this many problems per size")
+    parser.add_argument("--seed", type=int, default=0)
+
+
+def _extra(args) -> dict:
+    return {"data": args.data, "sizes": tuple(args.sizes), "vehicles": tuple(args.vehicles), "uavs": tuple(args.uavs),
+            "policies": tuple(x.strip() for x in args.policies.split(",") if x.strip()),
+            "time_limit_s": args.time_limit, "seed": args.seed, "max_problems": args.problems}
+
+
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog=f"python -m {__spec__.name}", description=__doc__.split("\n")[0])
-    ap.add_argument("--quick", action="store_true", help="2 problems per size, types 102 and 104, 2 UAVs, short runs")
-    ap.add_argument("--sizes", type=_ints, default=[10, 25, 50, 100])
-    ap.add_argument("--vehicles", type=_ints, default=[101, 102, 103, 104])
-    ap.add_argument("--uavs", type=_ints, default=[1, 2, 3, 4])
-    ap.add_argument("--policies", type=lambda s: [x.strip() for x in s.split(",") if x.strip()], default=list(POLICIES))
-    ap.add_argument("--time-limit", type=float, default=None, help="search time per run [s] (default by size)")
-    ap.add_argument("--problems", type=int, default=None, help="at most this many problems per size")
-    ap.add_argument("--workers", type=int, default=min(2, os.cpu_count() or 1))
-    ap.add_argument("--seed", type=int, default=0)
-    ap.add_argument("--resume", action="store_true",
-                    help=f"keep the runs already in --out's {CSV_NAME} and run only the others")
-    add_data_argument(ap)
-    ap.add_argument("--out", type=Path, default=Path("benchmarks/out/mfstsp-vds"))
-    args = ap.parse_args(argv)
-    try:
-        runs = run(args.sizes, args.vehicles, args.uavs, args.policies, args.time_limit, args.out, args.quick,
-                   args.data, args.workers, args.seed, args.problems, args.resume)
-    except InputError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
-    print((args.out / "mfstsp_vds.md").read_text())
-    write_index(args.out, {"runs": len(runs), "report": str(args.out / "mfstsp_vds.md")}, ap.description)
-    return 0
+    return benchmark_main(run, __doc__.split("\n\n")[0], "benchmarks/out/mfstsp-vds", argv, _extend, _extra)
 
 
 if __name__ == "__main__":

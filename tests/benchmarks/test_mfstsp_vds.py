@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 
+import pandas as pd
 import pytest
 
 from truckdrone.benchmarks import mfstsp_vds, speed_models
@@ -18,15 +19,23 @@ def test_archive_table_reads_every_row():
     assert ofv == 4575.928263 and runtime > 0
 
 
+def _runs(out):
+    archive = mfstsp_vds.read_archive(sample_root() / "mfstsp_vds" / "performance_summary_archive.csv")
+    table = pd.read_csv(out / mfstsp_vds.CSV_NAME, dtype={"case_id": str})
+    return [mfstsp_vds.paired_run(row, archive) for row in table.to_dict("records")]
+
+
 def test_quick_benchmark_pairs_every_run_with_its_archived_policy(tmp_path):
-    runs = mfstsp_vds.run(quick=True, out=tmp_path, workers=1)
-    assert len(runs) == 2 * 3                     # types 102 and 104, 2 UAVs, three policies
+    summary = mfstsp_vds.run(tmp_path, quick=True)
+    runs = _runs(tmp_path)
+    assert summary["runs"] == summary["feasible"] == len(runs) == 2 * 3     # types 102 and 104, 2 UAVs, 3 policies
     assert all(r.feasible and r.archive_s is not None and math.isfinite(r.gap_pct) for r in runs)
     for r in runs:
         if r.policy == "maximum" and r.drone_customers:
             assert r.mean_speed_loaded_m_s == r.vehicle % 100 * 10      # every leg at the type's maximum
     cells = mfstsp_vds.cells(runs)
     assert {c["policy"] for c in cells} == set(mfstsp_vds.POLICIES)
+    assert set(summary["targets"]) == set(mfstsp_vds.POLICIES)
     text = (tmp_path / "mfstsp_vds.md").read_text()
     assert "| 10 | 104 | 2 | 1 |" in text and "infeasible plans: 0" in text
 
@@ -64,23 +73,24 @@ def test_archived_maximum_at_40_m_s_is_optimal_for_10_customers():
             assert res.objective_s == pytest.approx(archive[(folder.name, 104, k, "maximum")][0], abs=1e-3)
 
 
-def test_resume_keeps_finished_runs_and_runs_only_the_rest(tmp_path, monkeypatch):
-    first = mfstsp_vds.run(quick=True, out=tmp_path, workers=1, policies=("maximum",))
-    assert [r.key() for r in mfstsp_vds.read_runs(tmp_path / mfstsp_vds.CSV_NAME)] == [r.key() for r in first]
+def test_a_second_run_keeps_finished_runs_and_runs_only_the_rest(tmp_path, monkeypatch):
+    mfstsp_vds.run(tmp_path, quick=True, policies=("maximum",))
+    first = _runs(tmp_path)
     solved = []
-    real = mfstsp_vds._solve_one
-    monkeypatch.setattr(mfstsp_vds, "_solve_one", lambda job: solved.append(job[4]) or real(job))
-    both = mfstsp_vds.run(quick=True, out=tmp_path, workers=1, policies=("maximum", "variable"), resume=True)
+    real = mfstsp_vds.task
+    monkeypatch.setattr(mfstsp_vds, "task", lambda params: solved.append(params["policy"]) or real(params))
+    summary = mfstsp_vds.run(tmp_path, quick=True, policies=("maximum", "variable"))
     assert solved == ["variable"] * len(first)            # the maximum runs were read, not solved again
-    assert [r for r in both if r.policy == "maximum"] == first
-    assert len(mfstsp_vds.read_runs(tmp_path / mfstsp_vds.CSV_NAME)) == 2 * len(first)
+    assert summary["runs"] == 2 * len(first)
+    assert [r for r in _runs(tmp_path) if r.policy == "maximum"] == first
 
 
-def test_resume_names_the_line_of_a_bad_row(tmp_path):
-    mfstsp_vds.run(quick=True, out=tmp_path, workers=1, policies=("maximum",), vehicles=(104,))
+def test_a_bad_row_names_its_case_and_column(tmp_path):
+    mfstsp_vds.run(tmp_path, quick=True, policies=("maximum",), vehicles=(104,))
     path = tmp_path / mfstsp_vds.CSV_NAME
-    lines = path.read_text().splitlines()
-    lines[1] = lines[1].replace(",104,", ",type-4,", 1)
-    path.write_text("\n".join(lines) + "\n")
-    with pytest.raises(mfstsp_vds.InputError, match=r"mfstsp_vds.csv: line 2: column 'vehicle'"):
-        mfstsp_vds.run(quick=True, out=tmp_path, workers=1, policies=("maximum",), vehicles=(104,), resume=True)
+    table = pd.read_csv(path, dtype={"case_id": str})
+    table["drone_customers"] = table["drone_customers"].astype(object)
+    table.loc[0, "drone_customers"] = "many"
+    table.to_csv(path, index=False)
+    with pytest.raises(mfstsp_vds.InputError, match=r"mfstsp_vds.csv: case '.*/104/2/maximum/.*': column 'drone_customers'"):
+        mfstsp_vds.run(tmp_path, quick=True, policies=("maximum",), vehicles=(104,))
