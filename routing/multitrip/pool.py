@@ -90,6 +90,15 @@ class TripPool:
         """Customers served by at least one trip."""
         return {c for trip in self.customers for c in trip}
 
+    def subset(self, indices) -> "TripPool":
+        """The trips ``indices`` (in that order) as a pool of their own, not complete."""
+        out = TripPool(complete=False, exact_pruning=self.exact_pruning)
+        for t in indices:
+            t = int(t)
+            out.add_values(self.class_index[t], self.customers[t], self.energy_j[t], self.duration_s[t],
+                           self.release_end_s[t], self.latest_start_s[t])
+        return out
+
 
 def _non_dominated(keys: np.ndarray, crit: np.ndarray) -> np.ndarray:
     """Mask of rows not dominated (all criteria ≤, minimised) by another row with the same key."""

@@ -29,6 +29,7 @@ from typing import Protocol
 import numpy as np
 from ortools.sat.python import cp_model
 
+from truckdrone.routing.multitrip.master_lp import master_lp
 from truckdrone.routing.multitrip.pool import TripPool
 from truckdrone.routing.multitrip.problem import MultiTripProblem
 from truckdrone.routing.multitrip.solution import Trip
@@ -115,7 +116,7 @@ def solve_pool(problem: MultiTripProblem, pool: TripPool, time_limit_s: float, s
     """
     t_start = time.perf_counter()
     if decompose and alternative is None and set(problem.objective) <= ADDITIVE:
-        return _solve_decomposed(problem, pool, time_limit_s, t_start, seed, hint, log, stop)
+        return _solve_by_reduced_costs(problem, pool, time_limit_s, t_start, seed, hint, log, stop)
     model = cp_model.CpModel()
     n = len(pool)
     covered = pool.covered()
@@ -469,6 +470,103 @@ def _scaled_times(problem: MultiTripProblem, pool: TripPool, at_least: int = 0):
     latest = np.asarray(pool.latest_start_s, dtype=float) * TIME_SCALE
     lst = np.where(latest < ub, np.floor(np.minimum(latest, ub) + 1e-6), ub).astype(np.int64)
     return dur.tolist(), rel.tolist(), lst.tolist(), turn, ub
+
+
+REDUCED_COST_MIN_TRIPS = 2_000
+"""Smaller pools are decomposed whole: their LP would not pay for itself."""
+
+REDUCED_COST_FIRST_GAP = 0.005
+"""Δ of the first reduced-cost round, as a share of the master's LP bound; each next round doubles it."""
+
+REDUCED_COST_JOINT_TRIPS = 2_000
+"""A round of at most this many trips is solved by the joint model (choice and schedule in one CP-SAT
+model), which on a few hundred trips proves in seconds what the decomposition's conflict cuts do not."""
+
+REDUCED_COST_ROUND_SHARE = 0.5
+"""Most of the time left that a round short of every trip that could improve the incumbent may take."""
+
+
+def _solve_by_reduced_costs(problem: MultiTripProblem, pool: TripPool, time_limit_s: float, t_start: float,
+                            seed: int, hint, log: bool, stop) -> PoolSolution:
+    """:func:`_solve_decomposed` on the trips of small reduced cost first (reduced-cost rounds).
+
+    The LP relaxation of the master (:func:`routing.multitrip.master_lp.master_lp`) gives a bound
+    z_LP and every trip's reduced cost r_t: a choice that uses trip t costs at least z_LP + r_t.
+    Round Δ decomposes the pool of the trips with r_t ≤ Δ (and the hint's).  If it proves its best
+    choice optimal there and that choice costs at most z_LP + Δ, no choice with any other trip can
+    do better: it is optimal over the whole pool, and so are the later lexicographic stages (every
+    choice as good in the first objective lies in the round's pool).  Otherwise Δ doubles (at least up
+    to the next reduced cost), but never
+    beyond the best cost found less z_LP, since no trip above that can be in a better choice; the
+    round that holds all of those is the decomposition of every trip that matters, and its proof is
+    a proof over the pool.  A round short of that gets at most :data:`REDUCED_COST_ROUND_SHARE` of
+    the time left; every round also holds the trips of the hint and of the best choice so far, its
+    start.  Unless a round proves the optimum, the bound returned is z_LP.  On Cheng et al.'s
+    Set_A1_Cust_30_1 (``travel``: 11 870 trips) the LP bound is 0.95 % below the optimum, and 224
+    trips have a reduced cost within that gap.
+    """
+    n = len(pool)
+    if n < REDUCED_COST_MIN_TRIPS:
+        return _solve_decomposed(problem, pool, time_limit_s, t_start, seed, hint, log, stop)
+    dur, rel, lst, turn, ub = _scaled_times(problem, pool)
+    timed = bool(np.any(np.asarray(rel) > np.asarray(dur)) or np.any(np.asarray(lst) < ub))
+    cls_of = np.asarray(pool.class_index, dtype=int)
+    first = problem.objective[0]
+    terms = np.asarray(_additive(problem, pool, dur)[first], dtype=float)
+    durations = np.asarray(dur, dtype=float)
+    rows = [(np.flatnonzero(cls_of == k), durations[cls_of == k] + turn[k], cls.count * (ub + turn[k]))
+            for k, cls in enumerate(problem.fleet) if timed and np.any(cls_of == k)]
+    lp = master_lp(pool.customers, terms, rows)
+    if lp is None or stopped(stop):
+        return _solve_decomposed(problem, pool, time_limit_s - (time.perf_counter() - t_start),
+                                 time.perf_counter(), seed, hint, log, stop)
+    rc = lp.reduced_cost
+    tol = 1e-6 * max(1.0, abs(lp.bound))
+
+    def indices(trips) -> list[int]:
+        found = [pool.index_of(int(problem.drone_class_index[tr.drone]), tr.customers) for tr in trips or ()]
+        return [t for t in found if t is not None]
+
+    end = t_start + time_limit_s
+    delta = REDUCED_COST_FIRST_GAP * max(abs(lp.bound), 1.0)
+    best_cost = math.inf                      # first objective of the best schedulable choice, model units
+    result, stages = None, []
+    while True:
+        cap = best_cost - lp.bound
+        if delta >= cap:
+            delta = cap
+        keep = np.flatnonzero(rc <= delta + tol)
+        whole = delta >= cap or len(keep) == n
+        start = hint if result is None or result.trips is None else result.trips
+        sub = pool.subset(np.union1d(keep, indices(hint) + indices(start)).astype(int))
+        left = end - time.perf_counter()
+        round_s = left if whole else REDUCED_COST_ROUND_SHARE * left
+        if round_s < 0.1 or stopped(stop):
+            break
+        if len(sub) <= REDUCED_COST_JOINT_TRIPS:
+            got = solve_pool(problem, sub, round_s, seed=seed, hint=start, log=log, stop=stop, decompose=False)
+        else:
+            got = _solve_decomposed(problem, sub, round_s, time.perf_counter(), seed, start, log, stop)
+        stages += list(got.stages)
+        if got.trips is not None:
+            cost = float(terms[indices(got.trips)].sum())
+            if cost < best_cost or result is None or result.trips is None:
+                best_cost, result = cost, got
+            if got.optimal and cost <= lp.bound + delta + tol:
+                return PoolSolution(got.trips, True, False, got.bound, tuple(stages), got.near_misses)
+        elif result is None:
+            result = got
+        if whole and not got.trips and got.infeasible:
+            return PoolSolution(None, False, True, None, tuple(stages))
+        if whole or len(keep) == n:
+            break
+        if not got.optimal and not got.infeasible:
+            break                                  # the round ran out of its time: no proof to build on
+        delta = max(2.0 * delta, float(rc[rc > delta + tol].min()))      # at least one more trip
+    if result is None:
+        return PoolSolution(None, False, False, _unscale(first, lp.bound, problem, n), tuple(stages))
+    bound = _unscale(first, lp.bound, problem, n)
+    return PoolSolution(result.trips, False, False, bound, tuple(stages), result.near_misses)
 
 
 def _solve_decomposed(problem: MultiTripProblem, pool: TripPool, time_limit_s: float, t_start: float, seed: int,

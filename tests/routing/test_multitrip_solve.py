@@ -348,3 +348,58 @@ def test_near_misses_are_cheaper_partitions_that_cannot_be_scheduled():
     assert search.plan.penalty_s > 0
     search.local_search(deadline=time.perf_counter() + 10)
     assert search.plan.penalty_s == 0
+
+
+def test_master_lp_reduced_costs_bound_every_choice():
+    """Three customers, trips {1}, {2}, {3}, {1, 2}, {2, 3}: the LP optimum, and every partition costs at
+    least the bound plus the reduced cost of each trip it uses."""
+    from truckdrone.routing.multitrip.master_lp import master_lp
+
+    trips = [(1,), (2,), (3,), (1, 2), (2, 3)]
+    costs = [4.0, 4.0, 4.0, 5.0, 7.0]
+    lp = master_lp(trips, costs)
+    assert lp.bound == pytest.approx(9.0)                       # {1, 2} + {3}
+    partitions = [(0, 1, 2), (3, 2), (0, 4)]
+    for chosen in partitions:
+        cost = sum(costs[t] for t in chosen)
+        assert all(cost >= lp.bound + lp.reduced_cost[t] - 1e-9 for t in chosen)
+    assert lp.reduced_cost[3] == pytest.approx(0.0)                # in the optimum
+    capped = master_lp(trips, costs, [(range(5), [1.0] * 5, 1.0)])   # at most one trip: nothing covers all
+    assert capped is None
+
+
+@pytest.mark.parametrize("objective", [("travel",), ("travel", "energy")])
+def test_reduced_cost_rounds_prove_the_optimum_of_the_whole_pool(monkeypatch, objective):
+    """On Set_A1_Cust_10_1 the rounds over trips of small reduced cost end with the optimum the
+    decomposition of every trip proves, and start from far fewer trips: from those of (almost) zero
+    reduced cost, whose best choice is not the optimum, so that later rounds must find it."""
+    from importlib.resources import files
+
+    from truckdrone.instances.cheng import read_cheng
+    from truckdrone.routing.multitrip import setpartition
+    from truckdrone.routing.multitrip.evaluate import evaluate
+    from truckdrone.routing.multitrip.pool import enumerate_trips
+    from truckdrone.routing.multitrip.solution import MultiTripSolution
+
+    problem = read_cheng(files("truckdrone.benchmarks") / "samples" / "cheng_drp_a" / "Set_A1_Cust_10_1.txt",
+                         objective=objective)
+    pool = enumerate_trips(problem)
+    whole = setpartition._solve_decomposed(problem, pool, 60.0, time.perf_counter(), 0, None, False, None)
+    sizes = []
+    original = setpartition._solve_decomposed
+
+    def counting(problem, sub, *args):
+        sizes.append(len(sub))
+        return original(problem, sub, *args)
+
+    monkeypatch.setattr(setpartition, "REDUCED_COST_MIN_TRIPS", 0)
+    monkeypatch.setattr(setpartition, "REDUCED_COST_FIRST_GAP", 1e-9)
+    monkeypatch.setattr(setpartition, "REDUCED_COST_JOINT_TRIPS", 0)      # every round by the decomposition
+    monkeypatch.setattr(setpartition, "_solve_decomposed", counting)
+    rounds = setpartition.solve_pool(problem, pool, time_limit_s=60)
+    assert whole.optimal and rounds.optimal
+    assert len(sizes) >= 2 and sizes[0] < len(pool) / 4
+    a = evaluate(problem, MultiTripSolution(whole.trips))
+    b = evaluate(problem, MultiTripSolution(rounds.trips))
+    for name in objective:
+        assert a.objective(name) == pytest.approx(b.objective(name), abs=0.01 * problem.n_customers)
