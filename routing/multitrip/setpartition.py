@@ -475,6 +475,10 @@ def _scaled_times(problem: MultiTripProblem, pool: TripPool, at_least: int = 0):
 REDUCED_COST_MIN_TRIPS = 2_000
 """Smaller pools are decomposed whole: their LP would not pay for itself."""
 
+LP_S_PER_TRIP = 3e-5
+"""Time the master's LP takes per trip, model built in Python (4.8 s on 180 467 trips); the rounds are
+left out when the LP would take more than a quarter of the time limit."""
+
 REDUCED_COST_FIRST_GAP = 0.005
 """Δ of the first reduced-cost round, as a share of the master's LP bound; each next round doubles it."""
 
@@ -506,7 +510,7 @@ def _solve_by_reduced_costs(problem: MultiTripProblem, pool: TripPool, time_limi
     trips have a reduced cost within that gap.
     """
     n = len(pool)
-    if n < REDUCED_COST_MIN_TRIPS:
+    if n < REDUCED_COST_MIN_TRIPS or LP_S_PER_TRIP * n > 0.25 * time_limit_s:
         return _solve_decomposed(problem, pool, time_limit_s, t_start, seed, hint, log, stop)
     dur, rel, lst, turn, ub = _scaled_times(problem, pool)
     timed = bool(np.any(np.asarray(rel) > np.asarray(dur)) or np.any(np.asarray(lst) < ub))
