@@ -472,8 +472,10 @@ def _scaled_times(problem: MultiTripProblem, pool: TripPool, at_least: int = 0):
     return dur.tolist(), rel.tolist(), lst.tolist(), turn, ub
 
 
-REDUCED_COST_MIN_TRIPS = 2_000
-"""Smaller pools are decomposed whole: their LP would not pay for itself."""
+REDUCED_COST_MIN_TRIPS = 500
+"""Smaller pools are decomposed whole: on Cheng et al.'s 10- and 15-customer instances (87–420 trips)
+the rounds take twice as long (0.2–0.5 s); on 20_5 (969 trips, ``travel``) they prove the optimum in
+4.7 s, the whole decomposition not in 30 s."""
 
 LP_S_PER_TRIP = 3e-5
 """Time the master's LP takes per trip, model built in Python (4.8 s on 180 467 trips); the rounds are
