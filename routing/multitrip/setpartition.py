@@ -507,7 +507,9 @@ def _solve_by_reduced_costs(problem: MultiTripProblem, pool: TripPool, time_limi
     round that holds all of those is the decomposition of every trip that matters, and its proof is
     a proof over the pool.  A round short of that gets at most :data:`REDUCED_COST_ROUND_SHARE` of
     the time left; every round also holds the trips of the hint and of the best choice so far, its
-    start.  Unless a round proves the optimum, the bound returned is z_LP.  On Cheng et al.'s
+    start.  When a round runs out of its time, the rest goes to the decomposition of the whole pool
+    from the best choice (Set_A1_Cust_25_2 ``travel``: a round of 1 556 trips stays open for 14 s,
+    the whole 6 642 are proven in 5 s).  Unless a round proves the optimum, the bound returned is z_LP.  On Cheng et al.'s
     Set_A1_Cust_30_1 (``travel``: 11 870 trips) the LP bound is 0.95 % below the optimum, and 224
     trips have a reduced cost within that gap.
     """
@@ -566,8 +568,18 @@ def _solve_by_reduced_costs(problem: MultiTripProblem, pool: TripPool, time_limi
             return PoolSolution(None, False, True, None, tuple(stages))
         if whole or len(keep) == n:
             break
-        if not got.optimal and not got.infeasible:
-            break                                  # the round ran out of its time: no proof to build on
+        if not got.optimal and not got.infeasible:     # the round ran out of its time: decompose every trip
+            left = end - time.perf_counter()
+            if left >= 0.5 and not stopped(stop):
+                start = hint if result is None or result.trips is None else result.trips
+                got = _solve_decomposed(problem, pool, left, time.perf_counter(), seed, start, log, stop)
+                stages += list(got.stages)
+                if got.optimal or got.infeasible:
+                    return PoolSolution(got.trips, got.optimal, got.infeasible, got.bound, tuple(stages),
+                                        got.near_misses)
+                if got.trips is not None and float(terms[indices(got.trips)].sum()) < best_cost:
+                    result = got
+            break
         delta = max(2.0 * delta, float(rc[rc > delta + tol].min()))      # at least one more trip
     if result is None:
         return PoolSolution(None, False, False, _unscale(first, lp.bound, problem, n), tuple(stages))
