@@ -90,7 +90,8 @@ def solve(problem: MultiTripProblem, method: str = "heuristic", time_limit_s: fl
         ``"exact"``: every non-dominated feasible trip, CP-SAT set
         partitioning and scheduling; status ``"optimal"`` with a proof.
         ``"heuristic"``: energy-relaxed OR-Tools routing start, local search
-        with exact energy checks, CP-SAT recombination.
+        with exact energy checks, CP-SAT recombination; status ``"optimal"`` when
+        recombination over every non-dominated trip proves it.
     time_limit_s : float
         Wall-time limit [s].
     seed : int
@@ -132,7 +133,7 @@ def solve(problem: MultiTripProblem, method: str = "heuristic", time_limit_s: fl
         plan, search, trace = solve_heuristic(problem, servable, time_limit_s=time_limit_s * (1 - HEURISTIC_POOL_SHARE),
                                               seed=seed, pool_time_s=time_limit_s * HEURISTIC_POOL_SHARE, stop=stop)
         trips = plan.trips
-        status = "feasible"
+        status = "optimal" if search.proven else "feasible"
         evaluations = search.checker.checks
         iterations = len(search.pool)
     runtime = time.perf_counter() - t0

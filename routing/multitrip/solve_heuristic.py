@@ -67,6 +67,7 @@ class Search:
                      for c in servable}
         self.trips: list[PlannedTrip] = []
         self.plan: Plan | None = None
+        self.proven = False          # the best plan is optimal over every non-dominated trip
 
     # --- helpers ----------------------------------------------------------------------------------
     def remember(self, trips):
@@ -238,6 +239,9 @@ def solve_heuristic(problem: MultiTripProblem, servable: list[int], time_limit_s
                     pool_time_s: float = 0.0, stop: StoppingCriterion | None = None, descents: int | None = None):
     """Best plan found within ``time_limit_s`` (+ ``pool_time_s``); returns (plan, search, trace).
 
+    ``search.proven``: the plan is optimal over every non-dominated trip (the pool was complete, its
+    pruning exact, and recombination proved its choice optimal), as the exact method would prove it.
+
     ``pool_time_s`` [s] is spent enumerating trips, shortest first (:func:`enumerate_trips`), into
     the pool that recombination chooses from.  ``descents``: stop after this many local searches once
     the best plan is schedulable, and start from the relaxed model's first local optimum (the exact
@@ -286,6 +290,7 @@ def solve_heuristic(problem: MultiTripProblem, servable: list[int], time_limit_s
                     best, best_trips = plan, chosen
                     trace.append((time.perf_counter() - t0, best.key))
                 if every_trip and result.optimal:
+                    search.proven = best.key <= plan.key
                     break                     # optimal over every trip there is: nothing better to find
             checked = [search.checker.check(list(miss)) for miss in result.near_misses]
             repairs = [[r.trip for r in rs] for rs in checked if all(r.feasible for r in rs)]

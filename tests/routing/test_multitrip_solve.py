@@ -403,3 +403,13 @@ def test_reduced_cost_rounds_prove_the_optimum_of_the_whole_pool(monkeypatch, ob
     b = evaluate(problem, MultiTripSolution(rounds.trips))
     for name in objective:
         assert a.objective(name) == pytest.approx(b.objective(name), abs=0.01 * problem.n_customers)
+
+
+def test_heuristic_reports_the_optimum_its_recombination_proves():
+    """With every non-dominated trip in its pool, recombination is the exact method: on Set_A1_Cust_10_1
+    the heuristic stops early with status optimal, at the exact method's optimum."""
+    problem = _cheng_sample(None, ("travel",))
+    exact = solve(problem, method="exact", time_limit_s=30)
+    heuristic = solve(problem, method="heuristic", time_limit_s=30)
+    assert exact.status == heuristic.status == "optimal"
+    assert heuristic.evaluation.objectives["travel"] == pytest.approx(exact.evaluation.objectives["travel"], abs=0.01)
