@@ -161,8 +161,14 @@ def alns(data: Data, plan: Plan, timing: Timing, stop: StoppingCriterion, rng: r
             moved, targets = destroy.OPERATORS[name](data, current, q, rng)
             partial, removed, t = destroy.remove_feasible(data, moved, targets)
             rng.shuffle(removed)
+            out_of_time = False
             for j in removed:
+                if stop.remaining_s() <= 0.0:     # mid-repair (a kick reinserts half the customers):
+                    out_of_time = True            # the partial plan is dropped, the best plan stands
+                    break
                 partial, t = inserter.insert(partial, t, j, rng, params.noise)
+            if out_of_time:
+                break
         temperature = t0 * (1.0 - stop.fraction_done())
         delta = t.makespan - cur_t.makespan
         score = 0.0

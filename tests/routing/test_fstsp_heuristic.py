@@ -16,7 +16,7 @@ from truckdrone.energy.errors import InputError
 from truckdrone.routing.evaluate import evaluate
 from truckdrone.routing.fstsp import solve
 from truckdrone.routing.problem import Rules
-from truckdrone.routing.stop import MaxIterations, MaxRuntime, NoImprovement
+from truckdrone.routing.stop import MaxIterations, MaxRuntime, NoImprovement, StoppingCriterion
 from tests.fstsp_instances import random_problem
 
 
@@ -118,3 +118,31 @@ def test_bad_stop_is_an_input_error():
     problem = build(6, 1, "mfstsp-nonlinear", seed=16)
     with pytest.raises(InputError, match="stop"):
         solve(problem, stop=10)
+
+
+class _ClockRunsOut(StoppingCriterion):
+    """Time left for the first ``n`` questions, then none.  It never stops a search by itself before
+    1 000 iterations, so a search that does not watch the clock ends there and fails the test."""
+
+    def __init__(self, n: int):
+        self.n, self.asked, self.iterations = n, 0, 0
+
+    def __call__(self, best: float) -> bool:
+        self.iterations += 1
+        return self.iterations > 1000
+
+    def remaining_s(self) -> float:
+        self.asked += 1
+        return 10.0 if self.asked <= self.n else 0.0
+
+
+@pytest.mark.parametrize("n", [40, 200])
+def test_a_repair_ends_when_the_clock_runs_out_and_keeps_the_best_plan(n):
+    """The clock is asked before every reinsertion: a repair cut short is dropped, the best plan returned."""
+    from truckdrone.routing.fstsp.search import SearchParameters
+
+    problem = build(12, 2, "mfstsp-nonlinear", seed=15)
+    stop = _ClockRunsOut(n)
+    result = solve(problem, stop=stop, seed=0, params=SearchParameters(relaxation_time_s=0.0))
+    check(problem, result)
+    assert stop.asked > n and stop.iterations < 1000
