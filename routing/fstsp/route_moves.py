@@ -156,7 +156,8 @@ def retour(data: Data, inserter: Inserter, plan: Plan, time_limit_s: float = 2.0
 
 
 def switch_and_retour(data: Data, inserter: Inserter, plan: Plan, timing: Timing, customers,
-                      time_limit_s: float = 1.0, solution_limit: int = 20) -> tuple[Plan, Timing]:
+                      time_limit_s: float = 1.0, solution_limit: int = 20,
+                      out: Callable[[], bool] | None = None) -> tuple[Plan, Timing]:
     """Each of ``customers`` in turn switched between truck and drone, with a new tour through the truck stops.
 
     A drone customer becomes a truck stop, or a truck stop that some drone
@@ -174,12 +175,16 @@ def switch_and_retour(data: Data, inserter: Inserter, plan: Plan, timing: Timing
     where the sorties fit, so neither a re-insertion nor a tour move alone
     finds such a plan.  A switch that shortens the makespan is kept and the
     next customer is switched in the new plan.  Each switch costs one
-    OR-Tools search (``time_limit_s``, ``solution_limit``).
+    OR-Tools search (``time_limit_s``, ``solution_limit``) and its insertions;
+    ``out()`` true ends the switches (at 100 customers with chosen speeds a
+    switch takes about half a second).
 
     Returns the best plan found and its timing (``plan`` and ``timing`` when
     no switch helps).
     """
     for j in customers:
+        if out is not None and out():
+            break
         on_drone = any(s[2] == j for s in plan.sorties)
         if not on_drone and not data.drone_ok[j]:
             continue

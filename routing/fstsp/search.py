@@ -154,7 +154,8 @@ def alns(data: Data, plan: Plan, timing: Timing, stop: StoppingCriterion, rng: r
             partial, t = reshape_sorties(data, inserter, state.best, state.best_timing)
             chosen = rng.sample(range(1, data.c1), min(params.switches, n_cust))
             partial, t = switch_and_retour(data, inserter, partial, t, chosen,
-                                           time_limit_s=_budget_s(stop, 1.0, len(chosen)))
+                                           time_limit_s=_budget_s(stop, 1.0, len(chosen)),
+                                           out=lambda: stop.remaining_s() <= 0.0)
         else:
             if kick:
                 current, cur_t, q = state.best, state.best_timing, max(q_max, n_cust // 2)
