@@ -141,6 +141,8 @@ def test_switch_and_retour_takes_a_customer_off_the_truck_with_a_new_tour():
     timing = compute(data, plan.route, plan.sorties)
     same, t_same = switch_and_retour(data, inserter, plan, timing, [])
     assert same is plan and t_same is timing
+    late, t_late = switch_and_retour(data, inserter, plan, timing, [9], out=lambda: True)   # no time left
+    assert late is plan and t_late is timing
     new, t = switch_and_retour(data, inserter, plan, timing, [9])
     assert 9 not in new.route
     assert t.makespan < timing.makespan - 1.0
