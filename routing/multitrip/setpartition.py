@@ -501,17 +501,17 @@ def _solve_by_reduced_costs(problem: MultiTripProblem, pool: TripPool, time_limi
     Round Δ decomposes the pool of the trips with r_t ≤ Δ (and the hint's).  If it proves its best
     choice optimal there and that choice costs at most z_LP + Δ, no choice with any other trip can
     do better: it is optimal over the whole pool, and so are the later lexicographic stages (every
-    choice as good in the first objective lies in the round's pool).  Otherwise Δ doubles (at least up
-    to the next reduced cost), but never
-    beyond the best cost found less z_LP, since no trip above that can be in a better choice; the
-    round that holds all of those is the decomposition of every trip that matters, and its proof is
-    a proof over the pool.  A round short of that gets at most :data:`REDUCED_COST_ROUND_SHARE` of
-    the time left; every round also holds the trips of the hint and of the best choice so far, its
-    start.  When a round runs out of its time, the rest goes to the decomposition of the whole pool
-    from the best choice (Set_A1_Cust_25_2 ``travel``: a round of 1 556 trips stays open for 14 s,
-    the whole 6 642 are proven in 5 s).  Unless a round proves the optimum, the bound returned is z_LP.  On Cheng et al.'s
-    Set_A1_Cust_30_1 (``travel``: 11 870 trips) the LP bound is 0.95 % below the optimum, and 224
-    trips have a reduced cost within that gap.
+    choice as good in the first objective lies in the round's pool).  Otherwise Δ doubles (at least
+    to the next reduced cost), but never beyond the best cost found less z_LP, since no trip above
+    that can be in a better choice; the round that holds all of those is the decomposition of every
+    trip that matters, and its proof is a proof over the pool.  A round short of that gets at most
+    :data:`REDUCED_COST_ROUND_SHARE` of the time left; every round also holds the trips of the hint
+    and of the best choice so far, its start.  When a round runs out of its time, the rest goes to
+    the decomposition of the whole pool from the best choice (Set_A1_Cust_25_2 ``travel``: a round
+    of 1 556 trips stays open for 14 s, the whole 6 642 are proven in 5 s).  Unless a round proves
+    the optimum, the bound returned is z_LP.  On Cheng et al.'s Set_A1_Cust_30_1 (``travel``:
+    11 870 trips) the LP bound is 0.95 % below the optimum, and 224 trips have a reduced cost
+    within that gap.
     """
     n = len(pool)
     if n < REDUCED_COST_MIN_TRIPS or LP_S_PER_TRIP * n > 0.25 * time_limit_s:
@@ -566,7 +566,7 @@ def _solve_by_reduced_costs(problem: MultiTripProblem, pool: TripPool, time_limi
             result = got
         if whole and not got.trips and got.infeasible:
             return PoolSolution(None, False, True, None, tuple(stages))
-        if whole or len(keep) == n:
+        if whole:
             break
         if not got.optimal and not got.infeasible:     # the round ran out of its time: decompose every trip
             left = end - time.perf_counter()
@@ -581,9 +581,9 @@ def _solve_by_reduced_costs(problem: MultiTripProblem, pool: TripPool, time_limi
                     result = got
             break
         delta = max(2.0 * delta, float(rc[rc > delta + tol].min()))      # at least one more trip
-    if result is None:
-        return PoolSolution(None, False, False, _unscale(first, lp.bound, problem, n), tuple(stages))
     bound = _unscale(first, lp.bound, problem, n)
+    if result is None:
+        return PoolSolution(None, False, False, bound, tuple(stages))
     return PoolSolution(result.trips, False, False, bound, tuple(stages), result.near_misses)
 
 
