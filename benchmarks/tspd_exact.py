@@ -44,6 +44,7 @@ from truckdrone.benchmarks.data import require
 from truckdrone.benchmarks.sweep import run_sweep
 from truckdrone.instances import agatz
 from truckdrone.instances.atomic import write_text_atomic
+from truckdrone.routing.walks import revisited
 from truckdrone.routing.evaluate import evaluate
 from truckdrone.routing.fstsp.exact import solve_exact
 
@@ -94,7 +95,8 @@ def run_case(path: Path, time_limit_s: float) -> dict:
     return {"instance": path.stem, "nodes": problem.n_customers + 1, "status": result.status,
             "objective_s": objective, "bound_s": result.bound_s, "runtime_s": result.runtime_s,
             "feasible": bool(ev is not None and ev.feasible), "published_s": published, "published_kind": kind, "rel_diff": rel,
-            "published_round_trips": round_trips, "published_revisits": revisits}
+            "published_round_trips": round_trips, "published_revisits": revisits,
+            "revisits": bool(result.solution is not None and revisited(result.solution))}
 
 
 def summary(rows: list[dict]) -> str:

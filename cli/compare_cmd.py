@@ -8,6 +8,7 @@ from truckdrone.cli.loading import FORMATS, load_problem
 from truckdrone.cli.output import add_map_tiles, add_no_clobber, check_outputs, map_tiles_note
 from truckdrone.energy.errors import InputError
 from truckdrone.instances.atomic import open_output
+from truckdrone.instances.json_solution import sortie_record
 from truckdrone.routing.solve import solve
 from truckdrone.routing.stop import MaxRuntime
 
@@ -75,8 +76,7 @@ def cmd_compare(args):
             sol = r.solution
             plans[m] = {"status": r.status, "objective_s": _num(r.objective_s),
                         "truck_route": list(sol.truck_route) if sol else [],
-                        "sorties": [{"drone": s.drone, "launch": s.launch, "customers": list(s.customers),
-                                     "recovery": s.recovery} for s in sol.sorties] if sol else [],
+                        "sorties": [sortie_record(s) for s in sol.sorties] if sol else [],
                         "trips": [{"drone": t.drone, "customers": list(t.customers), "start_s": t.start_s}
                                   for t in sol.trips] if sol else []}
         doc = {"problem": name, "models": models, "time_limit_s": args.time_limit, "plans": plans,

@@ -11,6 +11,7 @@ from truckdrone.cli.loading import FORMATS, add_speeds_arg, load_problem
 from truckdrone.cli.output import add_map_tiles, add_no_clobber, check_outputs, check_png, write_figures
 from truckdrone.energy.errors import InputError
 from truckdrone.instances import write_solution
+from truckdrone.instances.json_solution import sortie_record
 from truckdrone.routing.report import summary
 from truckdrone.routing.problem import OBJECTIVES
 from truckdrone.routing.solve import solve
@@ -223,9 +224,7 @@ def _solve_and_write(args, problem, interrupt: Interrupt, started: float):
         **{k: v for k, v in summary(problem, solution, ev).items() if k != "makespan_s"},
         "objectives": {k: _num(v) for k, v in ev.objectives.items()},
         "truck_route": list(solution.truck_route),
-        "sorties": [{"drone": s.drone, "launch": s.launch, "customers": list(s.customers), "recovery": s.recovery,
-                     **({} if s.speeds_m_s is None else {"speeds_m_s": list(s.speeds_m_s)})}
-                    for s in solution.sorties],
+        "sorties": [sortie_record(s) for s in solution.sorties],
         "trips": [{"drone": t.drone, "customers": list(t.customers), "start_s": t.start_s, "end_s": t.end_s,
                    "energy_j": _num(t.energy_j), "payload_kg": t.payload_kg, "flight_s": t.flight_s}
                   for t in ev.trips],

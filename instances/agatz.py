@@ -35,7 +35,7 @@ from __future__ import annotations
 
 import math
 import re
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -289,8 +289,8 @@ class AgatzSolution:
     """A solution file read by :func:`read_solution`.
 
     The truck may pass a node more than once (Agatz et al.'s operations may
-    meet at any node, the depot included); :attr:`solution` holds the plans
-    where it does not, :meth:`expand` every plan.
+    meet at any node, the depot included); :attr:`solution` then is a walk
+    (:attr:`routing.problem.Rules.allow_truck_revisits`).
 
     Attributes
     ----------
@@ -326,17 +326,18 @@ class AgatzSolution:
     def solution(self) -> Solution:
         """The plan on the instance's own nodes (end depot ``n_nodes``), drone 1 doing every sortie.
 
-        Raises :class:`SolutionError` if the truck reaches a node twice, which
-        one truck route over the instance's nodes cannot hold (see :meth:`expand`).
+        Where the truck reaches a node again, the route lists it again and the
+        sorties name the visit they launch or land at.
         """
-        again = self.revisited
-        if again:
-            raise SolutionError(self.path, f"the truck reaches node {again[0]} more than once, which a truck route "
-                                           f"over the instance's nodes cannot hold; use instances.agatz.expand")
         last = len(self.visits) - 1
-        node = (lambda p: self.n_nodes if p == last else self.visits[p])
-        return Solution(tuple(node(p) for p in range(len(self.visits))),
-                        tuple(Sortie(1, node(i), (j,), node(k)) for i, j, k in self.sorties))
+        visit, seen = [], {}
+        for p, x in enumerate(self.visits):
+            node = self.n_nodes if p == last else x
+            visit.append((node, seen.get(node, 0)))
+            seen[node] = visit[-1][1] + 1
+        return Solution(tuple(node for node, _ in visit),
+                        tuple(Sortie(1, visit[i][0], (j,), visit[k][0], launch_visit=visit[i][1],
+                                     recovery_visit=visit[k][1]) for i, j, k in self.sorties))
 
 
 def instance_name(path) -> str | None:
@@ -429,66 +430,14 @@ def _chain(path: Path, parsed: list) -> tuple[tuple[int, ...], tuple[tuple[int, 
     return tuple(visits), tuple(sorties)
 
 
-def expand(instance: AgatzInstance, record: AgatzSolution) -> tuple[AgatzInstance, Solution, tuple[int, ...]]:
-    """The plan of ``record`` on an instance with one node per truck stop and per drone customer.
-
-    Node 0 is the depot, nodes 1..m−1 the truck's stops in order (a node the
-    truck reaches twice, the depot mid-way included, gets two copies, served
-    by the truck at no cost), then the drone's customers; the end depot is
-    the last.  Times and distances are those of the original nodes, so the
-    plan keeps its completion time.
-
-    Returns
-    -------
-    instance : AgatzInstance
-        The expanded instance (its ``no_visit`` mapped to the copies).
-    solution : Solution
-    original : tuple of int
-        The original node of each node of the expanded instance.
-    """
-    if record.n_nodes != instance.n_nodes:
-        raise InputError(f"{record.path}: read for {record.n_nodes} nodes, the instance has {instance.n_nodes}")
-    stops = record.visits[1:-1]
-    original = (0, *stops, *(j for _, j, _ in record.sorties))
-    end = len(original)
-    last = len(record.visits) - 1
-    node = (lambda p: end if p == last else p)
-    no_visit = set(instance.no_visit)
-    expanded = AgatzInstance(name=f"{instance.name}-expanded", truck_factor_s_m=instance.truck_factor_s_m,
-                             drone_factor_s_m=instance.drone_factor_s_m, xy_m=instance.xy_m[list(original)],
-                             names=tuple(instance.names[i] for i in original), max_fly_s=instance.max_fly_s,
-                             no_visit=tuple(i for i, x in enumerate(original) if i > 0 and x in no_visit))
-    sorties = tuple(Sortie(1, node(i), (len(record.visits) - 1 + q,), node(k))
-                    for q, (i, _, k) in enumerate(record.sorties))
-    return expanded, Solution(tuple(node(p) for p in range(len(record.visits))), sorties), original
-
-
-def coverage_violations(record: AgatzSolution) -> list[str]:
-    """Customers the plan never reaches, and customers the drone serves more than once."""
-    truck = set(record.visits)
-    drone = [j for _, j, _ in record.sorties]
-    out = [f"customer {j} is never served" for j in range(1, record.n_nodes) if j not in truck and j not in drone]
-    out += [f"customer {j} is served by the drone {drone.count(j)} times" for j in sorted(set(drone))
-            if drone.count(j) > 1]
-    return out
-
-
 def evaluate_solution(instance: AgatzInstance, record: AgatzSolution, n_drones: int = 1, energy: str | None = None,
                       energy_params: dict | None = None):
-    """Evaluate a solution file on its instance: :func:`routing.evaluate.evaluate` of the plan.
-
-    A plan in which the truck reaches a node twice is evaluated on
-    :func:`expand`'s instance (node numbers in the schedule are then those of
-    the expanded instance) with :func:`coverage_violations` added.
-    """
+    """Evaluate a solution file on its instance: :func:`routing.evaluate.evaluate` of :attr:`AgatzSolution.solution`."""
     from truckdrone.routing.evaluate import evaluate
 
-    if not record.revisited:
-        return evaluate(to_problem(instance, n_drones, energy, energy_params), record.solution)
-    expanded, solution, _ = expand(instance, record)
-    ev = evaluate(to_problem(expanded, n_drones, energy, energy_params), solution)
-    violations = (*ev.violations, *coverage_violations(record))
-    return replace(ev, feasible=not violations, violations=violations)
+    if record.n_nodes != instance.n_nodes:
+        raise InputError(f"{record.path}: read for {record.n_nodes} nodes, the instance has {instance.n_nodes}")
+    return evaluate(to_problem(instance, n_drones, energy, energy_params), record.solution)
 
 
 def solution_operations(solution: Solution, end_depot: int) -> list[tuple[int, int, int, tuple[int, ...]]]:
@@ -500,39 +449,41 @@ def solution_operations(solution: Solution, end_depot: int) -> list[tuple[int, i
     than one customer, or two sorties in the air at once.
     """
     route = solution.truck_route
-    position = {node: p for p, node in enumerate(route)}
+    where: dict[tuple[int, int], int] = {}
+    for p, node in enumerate(route):
+        where[(node, sum(1 for x in route[:p] if x == node))] = p
     agatz = (lambda node: 0 if node == end_depot else node)
     trips: dict[int, list[Sortie]] = {}
-    launched: dict[int, Sortie] = {}
+    launched: dict[int, tuple[Sortie, int]] = {}
     for s in solution.sorties:
         if len(s.customers) != 1:
             raise InputError(f"sortie {s}: Agatz's format holds one customer per sortie")
-        for node in (s.launch, s.recovery):
-            if node not in position:
-                raise InputError(f"sortie {s}: node {node} is not on the truck route")
-        if s.launch == s.recovery:
-            trips.setdefault(s.launch, []).append(s)
-        elif s.launch in launched:
-            raise InputError(f"sorties {launched[s.launch]} and {s} leave node {s.launch} together; "
+        a, b = where.get((s.launch, s.launch_visit)), where.get((s.recovery, s.recovery_visit))
+        for node, p in ((s.launch, a), (s.recovery, b)):
+            if p is None:
+                raise InputError(f"sortie {s}: node {node} is not on the truck route (at that visit)")
+        if a == b:
+            trips.setdefault(a, []).append(s)
+        elif a in launched:
+            raise InputError(f"sorties {launched[a][0]} and {s} leave node {s.launch} together; "
                              f"Agatz's format has one drone")
         else:
-            launched[s.launch] = s
+            launched[a] = (s, b)
     ops = []
     p = 0
     while True:
         node = route[p]
-        ops.extend((agatz(node), agatz(node), t.customers[0], ()) for t in trips.get(node, ()))
+        ops.extend((agatz(node), agatz(node), t.customers[0], ()) for t in trips.get(p, ()))
         if p == len(route) - 1:
             break
-        s = launched.get(node)
-        if s is None:
+        if p not in launched:
             ops.append((agatz(node), agatz(route[p + 1]), NO_DRONE_NODE, ()))
             p += 1
             continue
-        q = position[s.recovery]
+        s, q = launched[p]
         if q <= p:
             raise InputError(f"sortie {s}: recovered before its launch along the truck route")
-        ops.append((agatz(node), agatz(s.recovery), s.customers[0], tuple(agatz(x) for x in route[p + 1: q])))
+        ops.append((agatz(node), agatz(route[q]), s.customers[0], tuple(agatz(x) for x in route[p + 1: q])))
         p = q
     if sum(fly != NO_DRONE_NODE for _, _, fly, _ in ops) != len(solution.sorties):
         raise InputError("sorties overlap (a launch or round trip while the drone is in the air); "
@@ -540,8 +491,7 @@ def solution_operations(solution: Solution, end_depot: int) -> list[tuple[int, i
     return ops
 
 
-def write_solution(solution: Solution, end_depot: int, path, total_cost_s: float | None = None,
-                   original=None) -> Path:
+def write_solution(solution: Solution, end_depot: int, path, total_cost_s: float | None = None) -> Path:
     """Write ``solution`` as an Agatz solution file.
 
     Parameters
@@ -552,17 +502,12 @@ def write_solution(solution: Solution, end_depot: int, path, total_cost_s: float
     path : str or Path
     total_cost_s : float, optional
         Written as the ``Total cost`` comment [s].
-    original : sequence of int, optional
-        The node each node of ``solution`` stands for (the third result of
-        :func:`expand`); by default each node stands for itself.
     """
     ops = solution_operations(solution, end_depot)
-    name = (lambda x: x) if original is None else (lambda x: int(original[x]))
     lines = ["/* Number of Operations */", str(len(ops)), "/* List of Operations. */",
              "/* Start\tEnd\tFly\t#Internal\tLocations...*/"]
     for start, end, fly, internal in ops:
-        fields = (name(start), name(end), fly if fly == NO_DRONE_NODE else name(fly), len(internal),
-                  *(name(x) for x in internal))
+        fields = (start, end, fly, len(internal), *internal)
         lines.append("\t".join(str(v) for v in fields))
     if total_cost_s is not None:
         lines.append(f"/* Total cost : {float(total_cost_s)!r} */")

@@ -79,7 +79,8 @@ def solution_from_dict(doc, path="<memory>") -> JsonSolution:
     sorties = []
     for k, s in enumerate(ck.list(doc.get("sorties", []), "sorties")):
         key = f"sorties[{k}]"
-        ck.object(s, key, required=("drone", "launch", "customers", "recovery"), optional=("speeds_m_s",))
+        ck.object(s, key, required=("drone", "launch", "customers", "recovery"),
+                  optional=("speeds_m_s", "launch_visit", "recovery_visit"))
         customers = [ck.integer(c, f"{key}.customers[{m}]", minimum=0)
                      for m, c in enumerate(ck.list(s["customers"], f"{key}.customers", min_len=1))]
         speeds = None
@@ -91,7 +92,9 @@ def solution_from_dict(doc, path="<memory>") -> JsonSolution:
                 ck.fail(f"{key}.speeds_m_s", f"needs one speed per leg ({legs}), got {len(speeds)}")
         sorties.append(Sortie(ck.integer(s["drone"], f"{key}.drone", minimum=0),
                               ck.integer(s["launch"], f"{key}.launch", minimum=0), tuple(customers),
-                              ck.integer(s["recovery"], f"{key}.recovery", minimum=0), speeds))
+                              ck.integer(s["recovery"], f"{key}.recovery", minimum=0), speeds,
+                              ck.integer(s.get("launch_visit", 0), f"{key}.launch_visit", minimum=0),
+                              ck.integer(s.get("recovery_visit", 0), f"{key}.recovery_visit", minimum=0)))
     orders = {}
     for node, ops in ck.object(doc.get("operation_order", {}), "operation_order",
                                optional=doc.get("operation_order", {}) or ()).items():
@@ -122,7 +125,10 @@ def check_against_problem(doc: dict, solution: Solution, problem: Problem, path)
 
     for k, n in enumerate(solution.truck_route):
         node_ok(n, f"truck_route[{k}]")
-    position = {n: p for p, n in enumerate(solution.truck_route)}
+    position, seen = {}, {}
+    for p, n in enumerate(solution.truck_route):
+        position[(n, seen.get(n, 0))] = p
+        seen[n] = seen.get(n, 0) + 1
     ids = problem.drone_ids
     for k, s in enumerate(solution.sorties):
         key = f"sorties[{k}]"
@@ -133,10 +139,11 @@ def check_against_problem(doc: dict, solution: Solution, problem: Problem, path)
         for m, c in enumerate(s.customers):
             node_ok(c, f"{key}.customers[{m}]")
         node_ok(s.recovery, f"{key}.recovery")
-        if s.launch in position and s.recovery in position and position[s.recovery] < position[s.launch]:
+        a, b = position.get((s.launch, s.launch_visit)), position.get((s.recovery, s.recovery_visit))
+        if a is not None and b is not None and b < a:
             raise SolutionError(path, f"drone {s.drone} is recovered at node {s.recovery} before it is launched "
                                       f"at node {s.launch} (truck route order)", field=f"{key}.recovery")
-        if s.launch == s.recovery and not problem.rules.allow_return_to_launch:
+        if (s.launch, s.launch_visit) == (s.recovery, s.recovery_visit) and not problem.rules.allow_return_to_launch:
             raise SolutionError(path, f"drone {s.drone} is recovered at its launch node {s.launch}, which rules "
                                       f"{problem.rules.name} do not allow", field=f"{key}.recovery")
     for k, t in enumerate(solution.trips):
@@ -161,9 +168,7 @@ def solution_to_dict(solution: Solution, problem: Problem | None = None,
     if problem is not None:
         doc["problem"] = problem.name
     doc["truck_route"] = list(solution.truck_route)
-    doc["sorties"] = [{"drone": s.drone, "launch": s.launch, "customers": list(s.customers), "recovery": s.recovery,
-                       **({} if s.speeds_m_s is None else {"speeds_m_s": list(s.speeds_m_s)})}
-                      for s in solution.sorties]
+    doc["sorties"] = [sortie_record(s) for s in solution.sorties]
     if solution.operation_order:
         doc["operation_order"] = {str(n): list(ops) for n, ops in solution.operation_order.items()}
     if solution.trips or not solution.truck_route:   # a plan without a truck says so by its (maybe empty) trips
@@ -173,6 +178,20 @@ def solution_to_dict(solution: Solution, problem: Problem | None = None,
                                            else math.inf)
         doc["feasible"] = bool(evaluation.feasible)
     return doc
+
+
+def sortie_record(sortie: Sortie) -> dict:
+    """A sortie as JSON writes it: drone, launch, customers, recovery; leg speeds [m/s] and the visits
+    of its launch and recovery node where they are given."""
+    out = {"drone": sortie.drone, "launch": sortie.launch, "customers": list(sortie.customers),
+           "recovery": sortie.recovery}
+    if sortie.speeds_m_s is not None:
+        out["speeds_m_s"] = list(sortie.speeds_m_s)
+    if sortie.launch_visit:
+        out["launch_visit"] = sortie.launch_visit
+    if sortie.recovery_visit:
+        out["recovery_visit"] = sortie.recovery_visit
+    return out
 
 
 def write_solution(path, solution: Solution, problem: Problem | None = None,

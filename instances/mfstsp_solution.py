@@ -28,6 +28,7 @@ from truckdrone.instances.fields import parse_number, read_text, require_file
 from truckdrone.instances.mfstsp import ETYPES, fmt_hms
 from truckdrone.routing.problem import SPEED_POLICIES, Problem
 from truckdrone.routing.solution import Evaluation, Solution, Sortie
+from truckdrone.routing.walks import revisited
 
 HEADER_FIELDS = ["problemName", "vehicleFileID", "cutoffTime", "problemTypeString", "numUAVs", "numTrucks",
                  "requireTruckAtDepot", "requireDriver", "Etype", "ITER"]
@@ -443,6 +444,9 @@ def write_solution(path, problem: Problem, solution: Solution, evaluation: Evalu
     """
     if evaluation.schedule is None:
         raise InputError("cannot write an mFSTSP solution file for a plan without a schedule")
+    if revisited(solution):
+        raise InputError(f"cannot write an mFSTSP solution file for a walk: the truck reaches node "
+                         f"{revisited(solution)[0]} twice, which Murray & Raj's format cannot hold")
     if any(s.launch == s.recovery for s in solution.sorties):
         raise InputError("cannot write an mFSTSP solution file for a plan with round trips (a sortie recovered "
                          "at its launch stop): the tbl_solutions layout has none")

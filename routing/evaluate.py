@@ -26,6 +26,7 @@ from truckdrone.routing.problem import Problem
 from truckdrone.routing.round_trips import round_trip_blocks, round_trip_s, round_trips
 from truckdrone.routing.solution import Evaluation, Operation, Schedule, Solution, Sortie, SortieTiming
 from truckdrone.routing.views import based_part, local_trips, truck_part
+from truckdrone.routing.walks import expand, restore_schedule, revisited, visit_errors
 from truckdrone.routing import sorties as sortie_energy
 from truckdrone.routing.speeds import SortieSpeeds, policy_speeds
 
@@ -457,6 +458,12 @@ def evaluate_truck(problem: Problem, solution: Solution, beam_width: int = 64,
     """
     from truckdrone.routing.operation_order import best_orders
 
+    if revisited(solution) or any(s.launch_visit or s.recovery_visit for s in solution.sorties):
+        fatal = visit_errors(problem, solution)
+        if fatal:
+            return Evaluation(math.inf, False, tuple(fatal), None, {})
+        if revisited(solution):
+            return _evaluate_walk(problem, solution, beam_width, elsewhere)
     fatal, other = check_structure(problem, solution, elsewhere)
     if fatal:
         return Evaluation(math.inf, False, tuple(fatal + other), None, {})
@@ -494,6 +501,19 @@ def evaluate_truck(problem: Problem, solution: Solution, beam_width: int = 64,
     schedule, energy_violations = _build_schedule(problem, solution, orders, times, end, flight, frontier)
     violations.extend(energy_violations)
     return Evaluation(schedule.makespan_s, not violations, tuple(violations), schedule, orders)
+
+
+def _evaluate_walk(problem: Problem, solution: Solution, beam_width: int, elsewhere) -> Evaluation:
+    """A route that reaches a node twice, evaluated as its plan on the problem with one node per visit
+    (:func:`routing.walks.expand`); messages and the schedule name the given nodes."""
+    ex = expand(problem, solution)
+    ev = evaluate_truck(ex.problem, ex.solution, beam_width, elsewhere)
+    name = (lambda m: str(ex.node(int(m.group(0)))))
+    violations = tuple(re.sub(r"(?<=node )\d+|\d+(?=→)|(?<=→)\d+|(?<=at )\d+", name, v) for v in ev.violations)
+    schedule = None if ev.schedule is None else restore_schedule(ex, ev.schedule)
+    last = len(ex.original) - 1
+    orders = {ex.node(n): o for n, o in ev.operation_order.items() if n <= problem.n_customers or n == last}
+    return Evaluation(ev.makespan_s, ev.feasible, violations, schedule, orders, ev.trips)
 
 
 def _build_schedule(problem, solution, orders, times, end, flight, frontier):
@@ -577,5 +597,6 @@ def _build_schedule(problem, solution, orders, times, end, flight, frontier):
                                     tuple(float(v) for v in cruise)))
     arrival = {n: times[("a", p)] for p, n in enumerate(route)}
     departure = {n: times[("h", p)] for p, n in enumerate(route)}
+    visits = tuple((n, times[("a", p)], times[("h", p)]) for p, n in enumerate(route))
     makespan = _makespan(problem, solution, times, orders)
-    return Schedule(arrival, departure, tuple(ops), tuple(timings), makespan), violations
+    return Schedule(arrival, departure, tuple(ops), tuple(timings), makespan, visits), violations

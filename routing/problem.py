@@ -133,6 +133,12 @@ class Rules:
         follows the drone's recovery there and precedes its next launch there,
         and the truck leaves after it.  Its own launch and recovery are not
         serialised with the other operations at the stop.
+    allow_truck_revisits : bool
+        Whether the truck may reach a node more than once, the start depot
+        included (Agatz et al.'s operations may end at a node already
+        visited): the route is then a walk, a customer is served at its first
+        visit, and a sortie names the visit of its launch and recovery node
+        (:attr:`routing.solution.Sortie.launch_visit`).
     """
 
     name: str = "mfstsp"
@@ -145,6 +151,7 @@ class Rules:
     relaunch_overlaps_launch: bool = False
     depot_launch_holds_truck: bool = True
     allow_return_to_launch: bool = False
+    allow_truck_revisits: bool = False
 
     @classmethod
     def murray_chu(cls, reading: str = "mc") -> "Rules":
@@ -171,10 +178,12 @@ class Rules:
         The objective is the completion time; launch, recovery and service take
         the times of the drone type and problem (zero in their instances); a
         drone may be launched and recovered at the depot and may return to the
-        stop it left while the truck waits (``allow_return_to_launch``).
+        stop it left while the truck waits (``allow_return_to_launch``); the
+        truck may reach a node again to meet the drone there
+        (``allow_truck_revisits``).
         """
         return cls(name="tspd", depot_launch_time_s=None, allow_depot_round_trip=True,
-                   allow_return_to_launch=True)
+                   allow_return_to_launch=True, allow_truck_revisits=True)
 
 
 @dataclass(frozen=True)

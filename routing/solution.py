@@ -11,7 +11,7 @@ lists it as one operation ``"W<v>"``.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Mapping
 
 import pandas as pd
@@ -25,6 +25,11 @@ class Sortie:
     leg: launch → first customer, …, last customer → recovery) for a drone
     type whose speeds are decisions (:class:`routing.problem.Speeds`); None
     leaves them to the type's speed policy.
+
+    ``launch_visit`` and ``recovery_visit`` say which visit of the launch and
+    recovery node they are (0 = the first) when the truck reaches a node
+    more than once (:attr:`routing.problem.Rules.allow_truck_revisits`); a
+    sortie launched and recovered at the same visit is a round trip.
     """
 
     drone: int
@@ -32,16 +37,19 @@ class Sortie:
     customers: tuple[int, ...]
     recovery: int
     speeds_m_s: tuple[float, ...] | None = None
+    launch_visit: int = 0
+    recovery_visit: int = 0
 
     def __post_init__(self):
         object.__setattr__(self, "customers", tuple(int(c) for c in self.customers))
         if self.speeds_m_s is not None:
             object.__setattr__(self, "speeds_m_s", tuple(float(v) for v in self.speeds_m_s))
+        object.__setattr__(self, "launch_visit", int(self.launch_visit))
+        object.__setattr__(self, "recovery_visit", int(self.recovery_visit))
 
     def with_speeds(self, speeds_m_s) -> "Sortie":
         """The same sortie flown at ``speeds_m_s`` (None: the policy's)."""
-        return Sortie(self.drone, self.launch, self.customers, self.recovery,
-                      None if speeds_m_s is None else tuple(speeds_m_s))
+        return replace(self, speeds_m_s=None if speeds_m_s is None else tuple(speeds_m_s))
 
     @property
     def stops(self) -> tuple[int, ...]:
@@ -197,13 +205,20 @@ class SortieTiming:
 
 @dataclass(frozen=True)
 class Schedule:
-    """Every event time of a plan (the least schedule for its decisions)."""
+    """Every event time of a plan (the least schedule for its decisions).
+
+    ``arrival_s`` and ``departure_s`` give, per node, the truck's first
+    arrival and last departure [s]; ``visits`` gives ``(node, arrival,
+    departure)`` for every stop of the route in order, which differs only
+    when the truck reaches a node twice.
+    """
 
     arrival_s: Mapping[int, float]
     departure_s: Mapping[int, float]
     operations: tuple[Operation, ...]
     sorties: tuple[SortieTiming, ...]
     makespan_s: float
+    visits: tuple[tuple[int, float, float], ...] = ()
 
     def to_dataframe(self) -> pd.DataFrame:
         """One row per activity, sorted by start time.
@@ -213,9 +228,8 @@ class Schedule:
         ``to_node``, ``start_s``, ``end_s`` [s].
         """
         rows = []
-        nodes = list(self.arrival_s)
-        for a, b in zip(nodes, nodes[1:]):
-            rows.append(("truck", "travel", a, b, self.departure_s[a], self.arrival_s[b]))
+        for (a, _, leave), (b, arrive, _) in zip(self.visits, self.visits[1:]):
+            rows.append(("truck", "travel", a, b, leave, arrive))
         for o in self.operations:
             label = {"S": "serve", "L": f"launch drone {o.op[1:]}", "R": f"recover drone {o.op[1:]}",
                      "W": f"round trip of drone {o.op[1:]}"}[o.op[0]]

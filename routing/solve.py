@@ -36,6 +36,7 @@ from truckdrone.routing.sortie_table import sortie_table
 from truckdrone.routing.speeds import leg_speeds
 from truckdrone.routing.stop import MaxRuntime, Phase, StoppingCriterion
 from truckdrone.routing.views import based_part, lift_trips
+from truckdrone.routing.walks import revisited
 
 METHODS = ("heuristic", "exact")
 
@@ -74,6 +75,9 @@ def solve(problem: Problem, stop: StoppingCriterion | None = None, method: str =
         raise InputError(f"method: expected one of {', '.join(METHODS)}, got {method!r}")
     if initial is not None and problem.based:
         raise InputError("initial: a starting plan is taken for problems without based drones only")
+    if initial is not None and method != "exact" and revisited(initial):
+        raise InputError(f"initial: the truck reaches node {revisited(initial)[0]} twice; the heuristic starts from "
+                         f"routes that visit each node once (method exact takes walks)")
     clock = stop.remaining_s()
     needs_clock = method == "exact" or not problem.has_truck
     if needs_clock and not math.isfinite(clock):

@@ -68,15 +68,20 @@ def _sub_type(dtype: DroneType, idx: np.ndarray) -> DroneType:
 def restrict(problem: Problem, customers: Sequence[int] | None, uavs: Sequence[Uav]) -> Problem:
     """``problem`` over ``customers`` only (renumbered in increasing order) with the drones ``uavs``."""
     idx = _index(problem, customers)
-    full = customers is None or len(idx) == problem.n_customers + 2
+    if customers is None or len(idx) == problem.n_customers + 2:
+        return replace(problem, uavs=tuple(uavs))
+    return take(problem, idx, uavs)
+
+
+def take(problem: Problem, idx, uavs: Sequence[Uav]) -> Problem:
+    """The problem whose node p is ``problem``'s node ``idx[p]`` (an index may repeat), with the drones ``uavs``."""
+    idx = np.asarray(idx, dtype=int)
     types: dict[int, DroneType] = {}
     fleet = []
     for u in uavs:
         if id(u.type) not in types:
-            types[id(u.type)] = u.type if full else _sub_type(u.type, idx)
+            types[id(u.type)] = _sub_type(u.type, idx)
         fleet.append(Uav(u.id, types[id(u.type)]))
-    if full:
-        return replace(problem, uavs=tuple(fleet))
     return replace(problem, name=problem.name, truck_time_s=_sub(problem.truck_time_s, idx),
                    parcel_kg=_sub(problem.parcel_kg, idx), truck_service_s=_sub(problem.truck_service_s, idx),
                    drone_eligible=_sub(problem.drone_eligible, idx), uavs=tuple(fleet),

@@ -38,6 +38,7 @@ from truckdrone.routing.problem import Problem
 from truckdrone.routing.result import Result, Statistics
 from truckdrone.routing.solution import Evaluation, Solution, Sortie
 from truckdrone.routing.stop import MaxRuntime, MultipleCriteria, StopSearchOn, StoppingCriterion
+from truckdrone.routing.walks import revisited
 
 METHODS = ("auto", "cp-sat", "dp")
 """Values of ``method``."""
@@ -111,7 +112,8 @@ def solve_exact(problem: Problem, time_limit_s: float = 60.0, warm_start=None,
         raise InputError(f"method: expected one of {', '.join(METHODS)}, got {method!r}")
     if method == "dp" and not exact_dp.supports(problem):
         raise InputError("method 'dp' needs one drone, require_driver, require_truck_at_depot, no "
-                         f"relaunch_overlaps_launch and at most {exact_dp.DP_MAX_CUSTOMERS} customers")
+                         f"relaunch_overlaps_launch, at most {exact_dp.DP_MAX_CUSTOMERS} customers and, under "
+                         f"allow_truck_revisits, round trips and truck times that obey the triangle inequality")
     if not (isinstance(time_limit_s, (int, float)) and time_limit_s >= 0):
         raise InputError(f"time_limit_s: expected a non-negative number of seconds, got {time_limit_s!r}")
     say = log or (lambda _msg: None)
@@ -171,11 +173,12 @@ def solve_exact(problem: Problem, time_limit_s: float = 60.0, warm_start=None,
         bound = max(bound, truck_work_bound(problem, 0.25 * remaining).bound_s)
         clock = MaxRuntime(max(deadline - time.perf_counter(), 0.05))
         found = heuristic(problem, stop=clock if stop is None else MultipleCriteria([clock, stop]), seed=seed,
-                          initial=best_sol)
+                          initial=None if revisited(best_sol) else best_sol)
         offer(found.solution, "heuristic")
     elif searching:
         model = exact_model.build(problem, types, best_eval.makespan_s, scale)
-        _hint(model, best_sol, best_eval)
+        if not revisited(best_sol):
+            _hint(model, best_sol, best_eval)
         solver = cp_model.CpSolver()
         solver.parameters.max_time_in_seconds = max(deadline - time.perf_counter(), 1e-3)
         solver.parameters.num_workers = workers or min(max(os.cpu_count() or 1, 4), 8)
@@ -189,7 +192,9 @@ def solve_exact(problem: Problem, time_limit_s: float = 60.0, warm_start=None,
         branches = int(solver.NumBranches())
         if recorder.values is not None:
             offer(extract(model, problem, recorder.values), "CP-SAT")
-        if status == cp_model.INFEASIBLE:
+        if problem.rules.allow_truck_revisits:
+            pass    # CP-SAT's routes visit each node once: its bound does not hold for walks
+        elif status == cp_model.INFEASIBLE:
             # not even the relaxation has a plan better than the incumbent: it is optimal
             bound = best_eval.makespan_s
         elif status != cp_model.UNKNOWN or solver.BestObjectiveBound() > 0:
@@ -197,7 +202,7 @@ def solve_exact(problem: Problem, time_limit_s: float = 60.0, warm_start=None,
         # closed for the integer model; for the real problem only if the re-timed plan is within the
         # rounding (one unit per arc and operation of the truck's chain) or 0.01 % of the bound
         rounding = (3 * problem.n_customers + 2) / scale
-        closed = status in (cp_model.OPTIMAL, cp_model.INFEASIBLE) and \
+        closed = not problem.rules.allow_truck_revisits and status in (cp_model.OPTIMAL, cp_model.INFEASIBLE) and \
             best_eval.makespan_s - bound <= max(rounding, PROOF_REL_GAP * best_eval.makespan_s)
         say(f"CP-SAT: {solver.StatusName(status)}, {branches} branches")
     bound = min(bound, best_eval.makespan_s)

@@ -28,6 +28,12 @@ launch and the delivery) or P → D (the delivery alongside the block, which
 ends after the longer of the two) — the evaluator's block, which starts when
 the drone is on the truck there and ends before its next launch.  A block at
 the end depot is never needed: one at the start depot takes as long.
+Under :attr:`routing.problem.Rules.allow_truck_revisits` (walks) an operation
+may also end at a node visited before (i → W → i included: the drone flies the
+round trip i → j → i while the truck tours W), or at the depot before the
+last one (the state's node is then 0), and a D state moves along truck arcs
+between visited nodes (a shortest-path closure over the nodes of U); at a
+node visited before the operation ends with the recovery alone, in D.
 Under Murray & Chu's ``relaunch_overlaps_launch`` a relaunch may overlap the
 wait for the drone recovered just before it, so an operation that ends with
 the recovery first also leads to a state Q labelled with the earliest start
@@ -93,10 +99,34 @@ def memory_bytes(problem: Problem) -> float:
 
 def supports(problem: Problem) -> bool:
     """Whether :func:`solve_dp` applies: one drone, the driver does all, the truck at the depots, and
-    tables within :data:`DP_MEMORY_BYTES`."""
+    tables within :data:`DP_MEMORY_BYTES`; under rules with walks also round trips, no overlapping
+    relaunch and truck times that obey the triangle inequality."""
     r = problem.rules
     return (len(problem.uavs) == 1 and r.require_driver and r.require_truck_at_depot
-            and 1 <= problem.n_customers <= DP_MAX_CUSTOMERS and memory_bytes(problem) <= DP_MEMORY_BYTES)
+            and 1 <= problem.n_customers <= DP_MAX_CUSTOMERS and memory_bytes(problem) <= DP_MEMORY_BYTES
+            and (not r.allow_truck_revisits or (r.allow_return_to_launch and not r.relaunch_overlaps_launch
+                                                and _metric(problem.truck_time_s))))
+
+
+def _metric(tau: np.ndarray) -> bool:
+    """Whether no truck time is longer than a path through a third node (then a walk's operations
+    need only new nodes inside and direct arcs between visited ones)."""
+    tau = np.asarray(tau, dtype=float)
+    via = np.min(tau[:, :, None] + tau[None, :, :], axis=1)
+    return bool(np.all(tau <= via + 1e-9 * np.maximum(tau, 1.0)))
+
+
+def walk_kind(problem: Problem) -> int:
+    """0: the route visits each node once; 1: the truck may reach a customer again; 2: the depot too
+    (when the start and end depot are one place for the truck and the drone)."""
+    if not problem.rules.allow_truck_revisits:
+        return 0
+    c1 = problem.end_depot
+    same = [problem.truck_time_s] + [a for u in problem.uavs for a in (u.type.takeoff_s, u.type.cruise_s,
+                                                                        u.type.landing_s, u.type.distance_m)]
+    one_place = all(np.array_equal(a[0, :c1], a[c1, :c1]) and np.array_equal(a[1:c1, 0], a[1:c1, c1])
+                    for a in map(np.asarray, same) if a.ndim == 2)
+    return 2 if one_place else 1
 
 
 def solve_dp(problem: Problem, deadline: float) -> tuple[Solution, float] | None:
@@ -126,9 +156,15 @@ def solve_dp(problem: Problem, deadline: float) -> tuple[Solution, float] | None
         vidx[start, ending] = v
     var_start = np.array([a for a, _ in pairs], dtype=np.int64)
     var_end = np.array([b for _, b in pairs], dtype=np.int64)
+    walks = walk_kind(problem)
+    cand, flight, end = table.candidate, table.flight, table.end
+    if walks:                   # an operation i -> W -> i flies the round trip i -> j -> i
+        cand, flight, end = cand.copy(), flight.copy(), end.copy()
+        for i in range(c + 1):
+            cand[i, :, i], flight[i, :, i], end[i, :, i] = table.loop_candidate[i], table.loop_flight[i], table.loop_end[i]
     op, opj, hp_last, parents = tables(tau, sigma, c, var_start, var_end, holds, lag, float(dtype.recovery_time_s),
-                                        _WINDOWS[rules.endurance_window], table.candidate,
-                                        np.ascontiguousarray(table.flight), np.ascontiguousarray(table.end))
+                                        _WINDOWS[rules.endurance_window], cand,
+                                        np.ascontiguousarray(flight), np.ascontiguousarray(end))
     block = _round_trip_blocks(problem, table, uav.id)
     # states: value[phase, node, U], phase 0 = P (delivery pending), 1 = D; a source is (phase · 2^c + U) · n + node
     phases = 3 if overlap else 2
@@ -141,7 +177,7 @@ def solve_dp(problem: Problem, deadline: float) -> tuple[Solution, float] | None
         if time.perf_counter() > deadline:
             return None
         sweep(u0, min(u0 + _CHUNK, full), c, value, pred, final, tau, sigma, op, opj, vidx,
-               np.zeros((1, 1)) if block is None else block, block is not None, served)
+               np.zeros((1, 1)) if block is None else block, block is not None, served, walks)
     if final[1] < 0:
         return None
     chain = (int(final[1]), int(final[2]), int(final[3]))
@@ -199,6 +235,7 @@ def _rebuild(problem, chain, pred, parents, hp_last, drone: int, full: int, n: i
     steps.reverse()
     route, sorties = [0], []
     orders: dict[int, list[str]] = {0: []}
+    visit = (lambda m: route.count(m) - 1)          # the truck's current visit of m (just appended)
     for kind, src, j, target in steps:
         ph, rest = divmod(src, full * n)
         u, node = divmod(rest, n)
@@ -206,7 +243,8 @@ def _rebuild(problem, chain, pred, parents, hp_last, drone: int, full: int, n: i
         if kind == 0:
             orders[node].append("S")
         elif kind == 4:
-            sorties += [Sortie(drone, int(node), (jb + 1,), int(node))
+            sorties += [Sortie(drone, int(node), (jb + 1,), int(node), launch_visit=visit(node),
+                               recovery_visit=visit(node))
                         for jb in range(problem.n_customers) if j >> jb & 1]
             if ph == 0 and target[0] == 1:
                 orders[node].append("S")
@@ -215,14 +253,19 @@ def _rebuild(problem, chain, pred, parents, hp_last, drone: int, full: int, n: i
             orders.setdefault(k, [])
         else:
             new_u = (full - 1) if target[0] == "final" else target[1]
-            w = new_u & ~u & ~(1 << (j - 1)) & ~((1 << (k - 1)) if k != c1 else 0)
-            kb = k - 1 if k != c1 else problem.n_customers
+            again = k in route                        # the operation ends where the truck has been
+            w = new_u & ~u & ~(1 << (j - 1)) & ~((1 << (k - 1)) if not again and k != c1 else 0)
+            kb = k - 1 if k not in (0, c1) else problem.n_customers
             orders[node] += [f"L{drone}"] + (["S"] if ph in (0, 2) else [])
+            launched = visit(node)
             for m in _path(parents, node, w, int(hp_last[node][w, kb])) if w else []:
                 route.append(m)
                 orders[m] = ["S"]
             route.append(k)
-            serve_first = target[0] == "final" or target[0] == 1
-            orders[k] = (["S"] if serve_first and k != c1 else []) + [f"R{drone}"]
-            sorties.append(Sortie(drone, int(node), (int(j),), int(k)))
+            serve_first = not again and (target[0] == "final" or target[0] == 1)
+            orders.setdefault(k, [])
+            orders[k] += (["S"] if serve_first and k != c1 else []) + [f"R{drone}"]
+            sorties.append(Sortie(drone, int(node), (int(j),), int(k), launch_visit=launched, recovery_visit=visit(k)))
+    if len(set(route)) < len(route):               # a walk: the evaluator orders the operations of each visit
+        return Solution(tuple(int(m) for m in route), tuple(sorties))
     return Solution(tuple(int(m) for m in route), tuple(sorties), {int(m): tuple(o) for m, o in orders.items()})

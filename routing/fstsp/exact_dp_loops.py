@@ -115,14 +115,16 @@ def _improve(value, pred, ph, u, node, v, kind, src, j):
 
 
 @numba.njit(cache=True)
-def sweep(u0, u1, c, value, pred, final, tau, sigma, op, opj, vidx, block, has_block, served):
+def sweep(u0, u1, c, value, pred, final, tau, sigma, op, opj, vidx, block, has_block, served, walks):
     """The transitions out of every state with U in u0 … u1 − 1 (see the module's description).
 
     ``final`` = [makespan, kind, source, j] of the best complete plan so far.  Phases: 0 = P,
     1 = D, 2 = Q (present with ``relaunch_overlaps_launch``: only a relaunch may follow).
     ``vidx[start, end]`` is the variant of ``op`` (see :func:`tables`), -1 if absent.  Without
     truck service times (``served`` False) a state P equals its state D, so only D and Q
-    states launch and an operation ends in D or Q.
+    states launch and an operation ends in D or Q.  ``walks`` (0, 1 or 2) lets the truck reach
+    again a customer it has visited (1) and the depot, as node 0 (2): truck arcs between visited
+    nodes (a shortest-path closure over the D states of U) and operations that end at one.
     """
     c1 = c + 1
     n = c + 2
@@ -130,6 +132,20 @@ def sweep(u0, u1, c, value, pred, final, tau, sigma, op, opj, vidx, block, has_b
     for u in range(u0, u1):
         for node in range(1, c + 1):                                    # the delivery: P -> D
             _improve(value, pred, 1, u, node, value[0, node, u] + sigma[node], 0, u * n + node, -1)
+        if walks and u != full - 1:                                     # back to visited nodes
+            changed = True
+            while changed:
+                changed = False
+                for i in range(c + 1):
+                    t = value[1, i, u]
+                    if t == np.inf or (i > 0 and not (u >> (i - 1)) & 1):
+                        continue
+                    for m in range(0 if walks == 2 else 1, c + 1):
+                        if m == i or (m > 0 and not (u >> (m - 1)) & 1):
+                            continue
+                        if t + tau[i, m] < value[1, m, u]:
+                            _improve(value, pred, 1, u, m, t + tau[i, m], 1, (full + u) * n + i, -1)
+                            changed = True
         rem = (full - 1) & ~u
         for i in range(n):                                              # truck arcs from D
             t = value[1, i, u]
@@ -183,3 +199,16 @@ def sweep(u0, u1, c, value, pred, final, tau, sigma, op, opj, vidx, block, has_b
                                 _improve(value, pred, target, u | sub | (1 << kb), kb + 1, v, (3, 2, 5)[ending], src,
                                          opj[var, i, kb, sub])
                         sub = (sub - 1) & free
+                if walks:                           # ending where the truck has been: recovery only, -> D
+                    for kb in range(c + 1):
+                        if kb < c and not (u >> kb) & 1 or kb == c and walks < 2:
+                            continue
+                        var = vidx[start, 1 if served and kb < c else 0]     # no delivery where it has been
+                        sub = rem if kb < c else (rem - 1) & rem       # at the depot: not the last operation
+                        k = kb + 1 if kb < c else 0
+                        while sub:
+                            if k != i or sub & (sub - 1):              # a loop at i needs a truck node
+                                v = t + op[var, i, kb, sub]
+                                if v < value[1, k, u | sub]:
+                                    _improve(value, pred, 1, u | sub, k, v, 3, src, opj[var, i, kb, sub])
+                            sub = (sub - 1) & rem

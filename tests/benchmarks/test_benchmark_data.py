@@ -171,8 +171,9 @@ def test_quick_runs_with_an_empty_data_folder(name, empty_data, tmp_path, capsys
         runs = pd.read_csv(out / "tspd_exact.csv")
         assert sorted(runs["case_id"]) == ["uniform-1-n5", "uniform-2-n5", "uniform-22-n7"]
         assert (runs["status"] == "optimal").all()
-        # the published optimum of uniform-22-n7 revisits node 6, a walk our tours are not
-        assert list(runs.sort_values("case_id")["rel_diff"] <= 1e-6) == [True, True, False]
+        # the published optimum of uniform-22-n7 revisits node 6: so does ours
+        assert (runs["rel_diff"].abs() <= 1e-6).all()
+        assert list(runs.sort_values("case_id")["revisits"]) == [False, False, True]
     if name == "multitrip":
         assert {"cheng", "mfstsp"} <= set(pd.read_csv(out / "multitrip.csv")["source"])
     if name in ("mfstsp-archive", "model-routes", "exact", "multitrip"):

@@ -55,6 +55,18 @@ def test_optima_with_round_trips_are_proven(family, name):
     assert any(s.launch == s.recovery for s in result.solution.sorties)
 
 
+def test_optima_whose_truck_walks_are_proven():
+    """Every published optimum of 5–13 nodes whose truck reaches a node twice (the depot included) is
+    proven; all but the 3 that have an equal plan without one are walks in our plans too."""
+    root = shared_path("data", "agatz_tspd")
+    cases = [p for p in tspd_exact.cases(root) if int(p.stem.rsplit("-n", 1)[1]) <= 13 and tspd_exact.reference(p)[3]]
+    assert len(cases) == 42
+    rows = [tspd_exact.run_case(p, time_limit_s=30.0) for p in cases]
+    assert all(r["status"] == "optimal" and r["feasible"] for r in rows)
+    assert max(abs(r["rel_diff"]) for r in rows) <= tspd_exact.MATCH_REL
+    assert sum(r["revisits"] for r in rows) >= 39
+
+
 def test_summary_counts_matches_and_misses():
     rows = [{"nodes": 5, "status": "optimal", "runtime_s": 0.1, "rel_diff": 0.0, "published_revisits": False},
             {"nodes": 5, "status": "optimal", "runtime_s": 0.3, "rel_diff": 0.02, "published_revisits": True},

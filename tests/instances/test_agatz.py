@@ -278,30 +278,54 @@ def test_drone_plans_beat_the_tsp_tours(published):
 
 
 def test_round_trip_of_the_published_solutions(tmp_path):
-    """Writing a published plan and reading it back gives the same plan (expanded where the truck revisits)."""
-    for path in _solution_files()[::7]:
+    """Writing a published plan and reading it back gives the same plan, walks included."""
+    files = _solution_files()
+    revisiting = [p for p in files if agatz.read_solution(p).revisited]
+    assert len(revisiting) > 30
+    for path in files[::7] + revisiting:
         inst = _instance_of(path)
         record = agatz.read_solution(path, inst.n_nodes)
-        expanded, solution, original = agatz.expand(inst, record)
-        out = agatz.write_solution(solution, len(original), tmp_path / path.name, record.total_cost_s, original)
+        out = agatz.write_solution(record.solution, inst.n_nodes, tmp_path / path.name, record.total_cost_s)
         back = agatz.read_solution(out, inst.n_nodes)
         assert back.visits == record.visits and back.total_cost_s == record.total_cost_s
         assert sorted(back.sorties) == sorted(record.sorties)
+        assert back.solution == record.solution
 
 
-def test_revisiting_plans_need_expanding():
+def test_a_revisiting_plan_is_a_walk():
+    """The truck goes 0 → 5 → 6 → 5 → 0: node 5 twice, the depot mid-way; the sorties name their visits."""
     path = shared_path("data", "agatz_tspd", "doublecenter", "solutions", "doublecenter-35-n8-DP.txt")
     inst = _instance_of(path)
     record = agatz.read_solution(path, inst.n_nodes)
     assert record.visits == (0, 5, 6, 5, 0)
     assert record.sorties == ((0, 2, 1), (1, 4, 2), (2, 3, 3), (3, 1, 4), (4, 7, 4))  # the last: a round trip
     assert record.revisited == [5]
-    with pytest.raises(SolutionError, match="reaches node 5 more than once"):
-        record.solution
-    expanded, solution, original = agatz.expand(inst, record)
-    assert expanded.n_nodes == len(original) and original[0] == 0
+    plan = record.solution
+    assert plan.truck_route == (0, 5, 6, 5, 8)
+    assert plan.sorties[2] == Sortie(1, 6, (3,), 5, recovery_visit=1)
+    assert plan.sorties[3] == Sortie(1, 5, (1,), 8, launch_visit=1)
     ev = agatz.evaluate_solution(inst, record)
     assert ev.feasible and ev.makespan_s == pytest.approx(record.total_cost_s, rel=1e-12)
+    assert [n for n, _, _ in ev.schedule.visits] == [0, 5, 6, 5, 8]
+    assert ev.schedule.arrival_s[5] < ev.schedule.arrival_s[6] < ev.schedule.departure_s[5]
+    problem = agatz.to_problem(inst)
+    no_walks = problem.with_rules(replace(problem.rules, allow_truck_revisits=False))
+    ev = evaluate(no_walks, plan)
+    assert not ev.feasible and "node 5 is visited twice" in ev.violations[0]
+    wrong = Solution(plan.truck_route, (*plan.sorties[:3], replace(plan.sorties[3], launch_visit=2), plan.sorties[4]))
+    ev = evaluate(problem, wrong)
+    assert not ev.feasible and "launch_visit 2, but the route reaches node 5 2 time(s)" in ev.violations[0]
+
+
+def test_a_walk_survives_our_json_solution_files(tmp_path):
+    from truckdrone.instances import json_solution
+
+    path = shared_path("data", "agatz_tspd", "doublecenter", "solutions", "doublecenter-35-n8-DP.txt")
+    inst = _instance_of(path)
+    problem = agatz.to_problem(inst)
+    plan = agatz.read_solution(path, inst.n_nodes).solution
+    out = json_solution.write_solution(tmp_path / "plan.json", plan, problem, evaluate(problem, plan))
+    assert json_solution.read_solution(out, problem).solution == plan
 
 
 def test_round_trips_survive_our_json_solution_files(tmp_path):

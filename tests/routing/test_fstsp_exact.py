@@ -12,6 +12,7 @@ beat the best makespan found, which never skips an optimum.
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from itertools import combinations, permutations, product
 
 import pytest
@@ -32,7 +33,7 @@ RULES = {
     "mc": Rules.murray_chu("mc"),
     "fm": Rules.murray_chu("fm"),
     "po": Rules.murray_chu("po"),
-    "tspd": Rules.tspd(),
+    "tspd": replace(Rules.tspd(), allow_truck_revisits=False),   # the brute force enumerates routes, not walks
 }
 
 REL_TOL = 1e-5
