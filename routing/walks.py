@@ -82,6 +82,7 @@ def expand(problem: Problem, solution: Solution) -> Expansion:
     copies: list[int] = []
     ids: dict[tuple[int, int], int] = {}
     seen: dict[int, int] = {}
+    steps = []
     for n in route[:-1]:
         k = seen.get(n, 0)
         seen[n] = k + 1
@@ -90,8 +91,10 @@ def expand(problem: Problem, solution: Solution) -> Expansion:
         else:
             copies.append(n)
             ids[(n, k)] = c + len(copies)
+        steps.append(ids[(n, k)])
     end = c + 1 + len(copies)
     ids[(route[-1], 0)] = end
+    steps.append(end)
     idx = np.array([*range(c + 1), *copies, problem.end_depot], dtype=int)
     copy = np.zeros(len(idx), dtype=bool)
     copy[c + 1:end] = True
@@ -105,22 +108,11 @@ def expand(problem: Problem, solution: Solution) -> Expansion:
             changes[name] = np.where(copy, free, value)
     expanded = replace(big, **changes)
     node = (lambda n, k: ids.get((n, k), end if n == problem.end_depot else n))
-    mapped = {}
-    for s in solution.sorties:
-        launch = node(s.launch, s.launch_visit)
-        recovery = node(s.recovery, s.recovery_visit)
-        mapped[Sortie(s.drone, launch, s.customers, recovery, s.speeds_m_s)] = s
+    sorties = [Sortie(s.drone, node(s.launch, s.launch_visit), s.customers, node(s.recovery, s.recovery_visit),
+                      s.speeds_m_s) for s in solution.sorties]
     orders = {node(n, 0): o for n, o in solution.operation_order.items() if (n, 0) in ids}
-    steps, seen = [], {}
-    for p, n in enumerate(route):
-        if p == len(route) - 1:
-            steps.append(end)
-            break
-        k = seen.get(n, 0)
-        seen[n] = k + 1
-        steps.append(ids[(n, k)])
-    walk = Solution(tuple(steps), tuple(mapped), orders, solution.trips)
-    return Expansion(expanded, walk, idx, mapped)
+    walk = Solution(tuple(steps), tuple(sorties), orders, solution.trips)
+    return Expansion(expanded, walk, idx, dict(zip(sorties, solution.sorties)))
 
 
 def visit_errors(problem: Problem, solution: Solution) -> list[str]:
@@ -132,9 +124,12 @@ def visit_errors(problem: Problem, solution: Solution) -> list[str]:
     if again and not problem.rules.allow_truck_revisits:
         out.append(f"truck route: node {again[0]} is visited twice, which rules {problem.rules.name} do not allow "
                    f"(allow_truck_revisits)")
-    for n in solution.truck_route:
+    route = solution.truck_route
+    for n in route:
         if not 0 <= n <= c1:
             out.append(f"truck route: node {n} does not exist (nodes are 0..{c1})")
+    if again and (route[0] != 0 or route[-1] != c1 or c1 in route[:-1]):
+        out.append(f"truck route must start at depot 0 and end at end depot {c1}, which it reaches once")
     counts = visit_counts(solution)
     for s in solution.sorties:
         label = f"sortie (drone {s.drone}, {s.launch}→{'→'.join(map(str, s.customers))}→{s.recovery})"

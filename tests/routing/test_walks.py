@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -66,3 +68,16 @@ def test_murray_and_raj_files_cannot_hold_a_walk(walk, tmp_path):
     with pytest.raises(InputError, match="reaches node 5 twice"):
         mfstsp_solution.write_solution(tmp_path / "plan.csv", problem, plan, evaluate(problem, plan))
     assert not (tmp_path / "plan.csv").exists()
+
+
+@pytest.mark.parametrize("change, message", [
+    (lambda p, c1: replace(p, truck_route=p.truck_route[:-1]), "must start at depot 0 and end at end depot"),
+    (lambda p, c1: replace(p, truck_route=(0, 5, c1, 6, 5, 0, c1)), "must start at depot 0 and end at end depot"),
+    (lambda p, c1: replace(p, sorties=p.sorties + p.sorties[-1:]), "customer 7 is served 2 times"),
+    (lambda p, c1: replace(p, sorties=(replace(p.sorties[0], recovery_visit=-1), *p.sorties[1:])),
+     "recovery_visit -1"),
+])
+def test_broken_walks_are_violations(walk, change, message):
+    problem, plan, _ = walk
+    ev = evaluate(problem, change(plan, problem.end_depot))
+    assert not ev.feasible and any(message in v for v in ev.violations), ev.violations
