@@ -18,7 +18,7 @@ import numpy as np
 
 from truckdrone.routing.multitrip.problem import DroneClass, MultiTripProblem
 from truckdrone.routing.problem import DroneType, Problem, Uav
-from truckdrone.routing.solution import Solution, Sortie, Trip
+from truckdrone.routing.solution import Solution, Trip
 
 
 @dataclass(frozen=True)
@@ -139,8 +139,8 @@ def based_part(problem: Problem, customers: Sequence[int] | None = None) -> Part
 def lift_truck(part: Part, solution: Solution) -> Solution:
     """A truck part's plan in the problem's nodes."""
     node = part.node
-    sorties = tuple(Sortie(s.drone, node(s.launch), tuple(node(c) for c in s.customers), node(s.recovery))
-                    for s in solution.sorties)
+    sorties = tuple(replace(s, launch=node(s.launch), customers=tuple(node(c) for c in s.customers),
+                            recovery=node(s.recovery)) for s in solution.sorties)
     order = {node(k): v for k, v in solution.operation_order.items()}
     return Solution(tuple(node(n) for n in solution.truck_route), sorties, order)
 
