@@ -102,11 +102,11 @@ def run_case(path: Path, time_limit_s: float) -> dict:
 def summary(rows: list[dict]) -> str:
     """A Markdown summary per node count: proven runs, matches of the published optimum, times.
 
-    "worse, revisits": worse runs whose published plan has the truck reach a node twice; "better"
-    can only happen against a restricted reference (``lim_L``).
+    "better" can only happen against a restricted reference (``lim_L``); "walks": plans in which the
+    truck reaches a node twice, published and ours.
     """
-    lines = ["| nodes | runs | proven | = published | worse | better | worse, published plan revisits | median s | max s |",
-             "|---|---|---|---|---|---|---|---|---|"]
+    lines = ["| nodes | runs | proven | = published | worse | better | walks, published | walks, ours | median s "
+             "| max s |", "|---|---|---|---|---|---|---|---|---|---|"]
     for n in sorted({r["nodes"] for r in rows}):
         group = [r for r in rows if r["nodes"] == n]
         ref = [r for r in group if r["rel_diff"] is not None]
@@ -115,7 +115,8 @@ def summary(rows: list[dict]) -> str:
         lines.append(f"| {n} | {len(group)} | {sum(r['status'] == 'optimal' for r in group)} | "
                      f"{sum(abs(r['rel_diff']) <= MATCH_REL for r in ref)} | {len(worse)} | "
                      f"{sum(r['rel_diff'] < -MATCH_REL for r in ref)} | "
-                     f"{sum(str(r['published_revisits']) == 'True' for r in worse)} | "
+                     f"{sum(str(r['published_revisits']) == 'True' for r in ref)} | "
+                     f"{sum(str(r['revisits']) == 'True' for r in group)} | "
                      f"{times[len(times) // 2]:.2f} | {times[-1]:.2f} |")
     return "\n".join(lines) + "\n"
 

@@ -68,12 +68,15 @@ def test_optima_whose_truck_walks_are_proven():
 
 
 def test_summary_counts_matches_and_misses():
-    rows = [{"nodes": 5, "status": "optimal", "runtime_s": 0.1, "rel_diff": 0.0, "published_revisits": False},
-            {"nodes": 5, "status": "optimal", "runtime_s": 0.3, "rel_diff": 0.02, "published_revisits": True},
-            {"nodes": 6, "status": "feasible", "runtime_s": 2.0, "rel_diff": None, "published_revisits": False}]
+    rows = [{"nodes": 5, "status": "optimal", "runtime_s": 0.1, "rel_diff": 0.0, "published_revisits": False,
+             "revisits": True},
+            {"nodes": 5, "status": "optimal", "runtime_s": 0.3, "rel_diff": 0.02, "published_revisits": True,
+             "revisits": False},
+            {"nodes": 6, "status": "feasible", "runtime_s": 2.0, "rel_diff": None, "published_revisits": False,
+             "revisits": False}]
     table = tspd_exact.summary(rows).splitlines()
-    assert table[2] == "| 5 | 2 | 2 | 1 | 1 | 0 | 1 | 0.30 | 0.30 |"
-    assert table[3] == "| 6 | 1 | 0 | 0 | 0 | 0 | 0 | 2.00 | 2.00 |"
+    assert table[2] == "| 5 | 2 | 2 | 1 | 1 | 0 | 1 | 1 | 0.30 | 0.30 |"
+    assert table[3] == "| 6 | 1 | 0 | 0 | 0 | 0 | 0 | 0 | 2.00 | 2.00 |"
 
 
 def test_a_data_folder_without_the_set_is_an_error(tmp_path, capsys):
