@@ -48,6 +48,7 @@ from truckdrone.instances.fields import parse_number, read_text
 from truckdrone.instances.model_spec import make_model
 from truckdrone.routing.problem import DroneType, Problem, Rules, Uav
 from truckdrone.routing.solution import Solution, Sortie
+from truckdrone.routing.walks import visit_positions
 
 NO_DRONE_NODE = -1
 """The drone node of an operation in which the drone rides on the truck."""
@@ -449,9 +450,7 @@ def solution_operations(solution: Solution, end_depot: int) -> list[tuple[int, i
     than one customer, or two sorties in the air at once.
     """
     route = solution.truck_route
-    where: dict[tuple[int, int], int] = {}
-    for p, node in enumerate(route):
-        where[(node, sum(1 for x in route[:p] if x == node))] = p
+    where = visit_positions(route)
     agatz = (lambda node: 0 if node == end_depot else node)
     trips: dict[int, list[Sortie]] = {}
     launched: dict[int, tuple[Sortie, int]] = {}

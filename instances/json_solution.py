@@ -18,6 +18,7 @@ from truckdrone.energy.errors import SolutionError
 from truckdrone.instances.jsoncheck import Checker, load_json, to_json_value, write_json
 from truckdrone.routing.problem import Problem
 from truckdrone.routing.solution import Evaluation, Solution, Sortie, Trip
+from truckdrone.routing.walks import visit_positions
 
 SOLUTION_FORMAT = "truckdrone-solution"
 VERSION = 1
@@ -125,10 +126,7 @@ def check_against_problem(doc: dict, solution: Solution, problem: Problem, path)
 
     for k, n in enumerate(solution.truck_route):
         node_ok(n, f"truck_route[{k}]")
-    position, seen = {}, {}
-    for p, n in enumerate(solution.truck_route):
-        position[(n, seen.get(n, 0))] = p
-        seen[n] = seen.get(n, 0) + 1
+    position = visit_positions(solution.truck_route)
     ids = problem.drone_ids
     for k, s in enumerate(solution.sorties):
         key = f"sorties[{k}]"

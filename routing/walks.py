@@ -34,6 +34,16 @@ def revisited(solution: Solution) -> list[int]:
     return sorted(again)
 
 
+def visit_positions(route) -> dict[tuple[int, int], int]:
+    """(node, visit) -> its position in ``route`` (visit 0 = the first)."""
+    out: dict[tuple[int, int], int] = {}
+    seen: dict[int, int] = {}
+    for p, n in enumerate(route):
+        out[(n, seen.get(n, 0))] = p
+        seen[n] = seen.get(n, 0) + 1
+    return out
+
+
 def visit_counts(solution: Solution) -> dict[int, int]:
     """How often the route reaches each node."""
     out: dict[int, int] = {}
