@@ -193,6 +193,8 @@ def solve_pool(problem: MultiTripProblem, pool: TripPool, time_limit_s: float, s
     solver.parameters.log_search_progress = log
     solver.parameters.linearization_level = 2
     solver.parameters.cp_model_probing_level = 0   # probing the big load constraints cost seconds per presolve
+    if n > FIXED_SEARCH_MAX_TRIPS:
+        solver.parameters.ignore_subsolvers.append("fixed")
     if hint:
         chosen = {pool.index_of(int(problem.drone_class_index[tr.drone]), tr.customers): tr for tr in hint}
         for t in range(n):
@@ -251,6 +253,11 @@ BUILD_SHARE = 0.6
 
 CUT_SHARE = 0.2
 """Share of the time limit by which the mandatory-trip cuts must be built (they only strengthen the model)."""
+
+FIXED_SEARCH_MAX_TRIPS = 5_000
+"""Larger joint models run without CP-SAT's ``fixed`` worker, which does not watch the time limit on them:
+on Set_A1_Cust_45_3 (27 255 trips, ``travel``, started from a plan) one of its tasks ran 35 s and the
+solve took 44.7 s of a 24.8-s limit (without it 22.3 s, and the same plan)."""
 
 MAX_CUT_TERMS = 1_000_000
 """Most terms of all mandatory-trip cuts of one class (45 customers: 24 million)."""
