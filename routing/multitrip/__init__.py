@@ -34,7 +34,7 @@ from truckdrone.routing.stop import StoppingCriterion
 __all__ = ["DroneClass", "MultiTripEvaluation", "MultiTripProblem", "MultiTripSolution", "Trip",
            "evaluate", "only_customers", "servable_customers", "solve"]
 
-HEURISTIC_POOL_SHARE = 0.1
+HEURISTIC_POOL_SHARE = 0.25
 """Share of the heuristic's time limit spent enumerating trips (by size: one customer, two, …; all of
 them where the time allows) for recombination."""
 

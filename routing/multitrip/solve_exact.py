@@ -28,10 +28,16 @@ model in 28 s; together both within 60 s (12 s and 50 s)."""
 
 
 def solve_exact(problem: MultiTripProblem, time_limit_s: float = 60.0, seed: int = 0, max_trips: int = 2_000_000,
-                hint=None, stop: StoppingCriterion | None = None) -> tuple[PoolSolution, TripPool, str]:
-    """Enumerate and solve; returns (pool solution, pool, status).  ``stop``: see :func:`routing.multitrip.solve`."""
+                hint=None, stop: StoppingCriterion | None = None,
+                pool: TripPool | None = None) -> tuple[PoolSolution, TripPool, str]:
+    """Enumerate and solve; returns (pool solution, pool, status).  ``stop``: see :func:`routing.multitrip.solve`.
+
+    ``pool``: trips enumerated already (:func:`enumerate_trips`), e.g. by the heuristic; the
+    result is then proven only if that enumeration was complete.
+    """
     t0 = time.perf_counter()
-    pool = enumerate_trips(problem, max_trips=max_trips, time_limit_s=ENUMERATION_SHARE * time_limit_s, stop=stop)
+    if pool is None:
+        pool = enumerate_trips(problem, max_trips=max_trips, time_limit_s=ENUMERATION_SHARE * time_limit_s, stop=stop)
     for trip in hint or ():          # a hinted order may be one the dominance filter left out
         k = int(problem.drone_class_index[trip.drone])
         data = evaluate_trips(problem, k, np.asarray([trip.customers]))

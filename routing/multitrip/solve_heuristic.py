@@ -16,6 +16,12 @@ periodic recombination of the trips seen by CP-SAT set partitioning.
    the local search, which makes them schedulable (lateness comes first);
    otherwise a ruin-and-recreate perturbation (remove a few related
    customers, reinsert each where it costs least).
+
+When the enumeration of the pool ends complete (every non-dominated trip, pruning exact),
+choosing among its trips is the exact method: after one local search, whose plan is the
+start, :func:`routing.multitrip.solve_exact.solve_exact` runs on that pool (decomposition,
+then the joint model) within :data:`EXACT_SHARE` of the time left, and the loop above goes
+on from its plan in the rest.
 """
 
 from __future__ import annotations
@@ -45,8 +51,9 @@ START_SHARE, START_MAX_S = 0.2, 20.0
 RECOMBINE_EVERY, RECOMBINE_SHARE = 3, 0.25
 """Recombination after every third local search, with this share of the time left."""
 
-RECOMBINE_EXACT_EVERY, RECOMBINE_EXACT_SHARE = 1, 0.5
-"""The same when the pool holds every non-dominated trip (recombination is then exact)."""
+EXACT_SHARE = 1.0
+"""Share of the time left after the first local search that the exact method takes when the pool
+holds every non-dominated trip; the search loop goes on from its plan in the rest."""
 
 
 class Search:
@@ -240,7 +247,7 @@ def solve_heuristic(problem: MultiTripProblem, servable: list[int], time_limit_s
     """Best plan found within ``time_limit_s`` (+ ``pool_time_s``); returns (plan, search, trace).
 
     ``search.proven``: the plan is optimal over every non-dominated trip (the pool was complete, its
-    pruning exact, and recombination proved its choice optimal), as the exact method would prove it.
+    pruning exact, and the exact method proved its choice optimal).
 
     ``pool_time_s`` [s] is spent enumerating trips, shortest first (:func:`enumerate_trips`), into
     the pool that recombination chooses from.  ``descents``: stop after this many local searches once
@@ -252,21 +259,25 @@ def solve_heuristic(problem: MultiTripProblem, servable: list[int], time_limit_s
     search = Search(problem, servable, seed)
     if pool_time_s > 0:
         enumerate_trips(problem, time_limit_s=pool_time_s, pool=search.pool, stop=stop)
-    # with every non-dominated trip in the pool, recombination is the exact method: it gets more of the time
+    # with every non-dominated trip in the pool, choosing among them is the exact method
     every_trip = pool_time_s > 0 and search.pool.complete and search.pool.exact_pruning
-    every, share = ((RECOMBINE_EXACT_EVERY, RECOMBINE_EXACT_SHARE) if every_trip
-                    else (RECOMBINE_EVERY, RECOMBINE_SHARE))
     deadline = t0 + pool_time_s + time_limit_s       # an enumeration that overran its share takes it from the search
     trace = []
     if not servable:
         search.set_state([])
         return search.plan, search, trace
     routes = relaxed_routes(problem, servable, time_limit_s=min(START_SHARE * time_limit_s, START_MAX_S),
-                            guided=descents is None)
+                            guided=descents is None and not every_trip)
     search.set_state(search.repair(routes))
     best = search.plan
     best_trips = list(search.trips)
     trace.append((time.perf_counter() - t0, best.key))
+    if every_trip:
+        best = _exact_on_pool(search, deadline, seed, stop, trace, t0)
+        if search.proven or time.perf_counter() >= deadline:
+            return best, search, trace
+        best_trips = _planned(search, best.trips)
+        search.set_state(best_trips)
     stall = 0
     repairs: list[list[PlannedTrip]] = []      # starts the local search makes schedulable
     while time.perf_counter() < deadline and not stopped(stop):
@@ -280,8 +291,8 @@ def solve_heuristic(problem: MultiTripProblem, servable: list[int], time_limit_s
             break
         if repairs:                           # an unschedulable choice of the last recombination
             search.set_state(repairs.pop(0))
-        elif stall % every == 0 and len(search.pool) > len(best_trips):
-            result = solve_pool(problem, search.pool, min(max(1.0, share * left), left), seed=seed, hint=best.trips,
+        elif stall % RECOMBINE_EVERY == 0 and len(search.pool) > len(best_trips):
+            result = solve_pool(problem, search.pool, min(max(1.0, RECOMBINE_SHARE * left), left), seed=seed, hint=best.trips,
                                 stop=stop)
             if result.trips is not None:
                 chosen = _planned(search, result.trips)
@@ -289,15 +300,34 @@ def solve_heuristic(problem: MultiTripProblem, servable: list[int], time_limit_s
                 if plan.key < best.key:
                     best, best_trips = plan, chosen
                     trace.append((time.perf_counter() - t0, best.key))
-                if every_trip and result.optimal:
-                    search.proven = best.key <= plan.key
-                    break                     # optimal over every trip there is: nothing better to find
             checked = [search.checker.check(list(miss)) for miss in result.near_misses]
             repairs = [[r.trip for r in rs] for rs in checked if all(r.feasible for r in rs)]
             search.set_state(repairs.pop(0) if repairs else best_trips)
         else:
             search.perturb()
     return best, search, trace
+
+
+def _exact_on_pool(search: Search, deadline: float, seed: int, stop: StoppingCriterion | None, trace: list,
+                   t0: float):
+    """Best plan of one local search from the start, then of the exact method on the complete pool
+    from it, within :data:`EXACT_SHARE` of the time left."""
+    from truckdrone.routing.multitrip.solve_exact import solve_exact
+    search.local_search(deadline, stop)
+    best = search.plan
+    if best.key < trace[-1][1]:
+        trace.append((time.perf_counter() - t0, best.key))
+    left = EXACT_SHARE * (deadline - time.perf_counter())
+    if left > 0.05 and not stopped(stop):
+        hint = best.trips if best.penalty_s == 0 else None
+        result, _, status = solve_exact(search.p, time_limit_s=left, seed=seed, hint=hint, stop=stop, pool=search.pool)
+        if result.trips is not None:
+            plan = _plan_of(search.p, result.trips, _planned(search, result.trips))
+            if plan.key < best.key:
+                best = plan
+                trace.append((time.perf_counter() - t0, best.key))
+            search.proven = status == "optimal" and best.key <= plan.key
+    return best
 
 
 def _planned(search: Search, trips) -> list[PlannedTrip]:
