@@ -36,7 +36,9 @@ __all__ = ["DroneClass", "MultiTripEvaluation", "MultiTripProblem", "MultiTripSo
 
 HEURISTIC_POOL_SHARE = 0.25
 """Share of the heuristic's time limit spent enumerating trips (by size: one customer, two, …; all of
-them where the time allows) for recombination."""
+them where the time allows) for recombination.  A tenth left Set_A1_Cust_45_1 (180 467 trips, 13.6 s
+to enumerate on a loaded machine) incomplete at 60 s; a complete pool is what lets the heuristic hand
+over to the exact method."""
 
 WARM_START_MAX_S = 3.0
 """Most time the exact method spends on a heuristic plan that starts CP-SAT (instances of more than
@@ -90,8 +92,10 @@ def solve(problem: MultiTripProblem, method: str = "heuristic", time_limit_s: fl
         ``"exact"``: every non-dominated feasible trip, CP-SAT set
         partitioning and scheduling; status ``"optimal"`` with a proof.
         ``"heuristic"``: energy-relaxed OR-Tools routing start, local search
-        with exact energy checks, CP-SAT recombination; status ``"optimal"`` when
-        recombination over every non-dominated trip proves it.
+        with exact energy checks, CP-SAT recombination; when the trips enumerated in
+        :data:`HEURISTIC_POOL_SHARE` of the time are every non-dominated trip, the
+        exact method on them from the first local optimum (status ``"optimal"`` when
+        it proves its plan).
     time_limit_s : float
         Wall-time limit [s].
     seed : int

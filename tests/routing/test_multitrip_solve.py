@@ -405,11 +405,22 @@ def test_reduced_cost_rounds_prove_the_optimum_of_the_whole_pool(monkeypatch, ob
         assert a.objective(name) == pytest.approx(b.objective(name), abs=0.01 * problem.n_customers)
 
 
-def test_heuristic_reports_the_optimum_its_recombination_proves():
-    """With every non-dominated trip in its pool, recombination is the exact method: on Set_A1_Cust_10_1
-    the heuristic stops early with status optimal, at the exact method's optimum."""
+def test_heuristic_hands_a_complete_pool_to_the_exact_method(monkeypatch):
+    """With every non-dominated trip in its pool, the heuristic runs the exact method on that pool: on
+    Set_A1_Cust_10_1 it stops early with status optimal, at the exact method's optimum."""
+    from truckdrone.routing.multitrip import solve_exact as exact_module
+
     problem = _cheng_sample(None, ("travel",))
     exact = solve(problem, method="exact", time_limit_s=30)
+    pools = []
+    original = exact_module.solve_exact
+
+    def spy(*args, pool=None, **kwargs):
+        pools.append(pool)
+        return original(*args, pool=pool, **kwargs)
+
+    monkeypatch.setattr(exact_module, "solve_exact", spy)
     heuristic = solve(problem, method="heuristic", time_limit_s=30)
+    assert len(pools) == 1 and pools[0] is not None and pools[0].complete
     assert exact.status == heuristic.status == "optimal"
     assert heuristic.evaluation.objectives["travel"] == pytest.approx(exact.evaluation.objectives["travel"], abs=0.01)
