@@ -20,8 +20,9 @@ periodic recombination of the trips seen by CP-SAT set partitioning.
 When the enumeration of the pool ends complete (every non-dominated trip, pruning exact),
 choosing among its trips is the exact method: after one local search, whose plan is the
 start, :func:`routing.multitrip.solve_exact.solve_exact` runs on that pool (decomposition,
-then the joint model) within :data:`EXACT_SHARE` of the time left, and the loop above goes
-on from its plan in the rest.
+then the joint model) in the time left; should it end early without a proof, the loop
+above goes on from its plan.  (Giving the loop the last quarter instead did worse on
+Table C6: Set_A1_Cust_35_1 R + E 12660.4 against 12603.1, 40_1 R 14546.7 against 14496.5.)
 """
 
 from __future__ import annotations
@@ -50,10 +51,6 @@ START_SHARE, START_MAX_S = 0.2, 20.0
 
 RECOMBINE_EVERY, RECOMBINE_SHARE = 3, 0.25
 """Recombination after every third local search, with this share of the time left."""
-
-EXACT_SHARE = 1.0
-"""Share of the time left after the first local search that the exact method takes when the pool
-holds every non-dominated trip; the search loop goes on from its plan in the rest."""
 
 
 class Search:
@@ -311,13 +308,13 @@ def solve_heuristic(problem: MultiTripProblem, servable: list[int], time_limit_s
 def _exact_on_pool(search: Search, deadline: float, seed: int, stop: StoppingCriterion | None, trace: list,
                    t0: float):
     """Best plan of one local search from the start, then of the exact method on the complete pool
-    from it, within :data:`EXACT_SHARE` of the time left."""
+    from it, in the time left."""
     from truckdrone.routing.multitrip.solve_exact import solve_exact
     search.local_search(deadline, stop)
     best = search.plan
     if best.key < trace[-1][1]:
         trace.append((time.perf_counter() - t0, best.key))
-    left = EXACT_SHARE * (deadline - time.perf_counter())
+    left = deadline - time.perf_counter()
     if left > 0.05 and not stopped(stop):
         hint = best.trips if best.penalty_s == 0 else None
         result, _, status = solve_exact(search.p, time_limit_s=left, seed=seed, hint=hint, stop=stop, pool=search.pool)
