@@ -16,9 +16,10 @@ from truckdrone.instances.json_format import write_problem
 TIMEOUT_S = 120
 
 
-def solve_and_signal(tmp_path, n_customers: int, signum: int, problem=None, options=(), trigger: str = "best"):
-    """Start ``truckdrone solve`` (on a generated problem by default), send ``signum`` after the first
-    progress line that holds ``trigger``."""
+def solve_and_signal(tmp_path, n_customers: int, signum: int, problem=None, options=(), trigger: str = "best",
+                     lines: int = 1):
+    """Start ``truckdrone solve`` (on a generated problem by default), send ``signum`` after the
+    ``lines``-th progress line that holds ``trigger``."""
     if problem is None:
         problem = write_problem(tmp_path / f"gen-{n_customers}.json", generate(n_customers, seed=1))
     out = tmp_path / "plan.json"
@@ -32,8 +33,10 @@ def solve_and_signal(tmp_path, n_customers: int, signum: int, problem=None, opti
         for line in proc.stderr:  # a progress line: "[ 1.0 s] iteration 12  best 1234.5 s"
             err.append(line)
             if trigger in line:
-                proc.send_signal(signum)
-                break
+                lines -= 1
+                if not lines:
+                    proc.send_signal(signum)
+                    break
         stdout, rest = proc.communicate()
     finally:
         timer.cancel()
@@ -55,18 +58,18 @@ def test_signal_writes_the_best_plan_so_far(tmp_path, n_customers, signum, statu
     assert not [p for p in os.listdir(tmp_path) if p.startswith(".")]
 
 
-@pytest.mark.parametrize("method, n", [("heuristic", 20), ("exact", 45)])
+@pytest.mark.parametrize("method, n", [("heuristic", 35), ("exact", 45)])
 def test_a_signal_stops_the_multi_trip_solvers_at_once(tmp_path, method, n):
-    """Based drones only (Cheng et al.'s files): the search stops at the signal, not at the 600-s limit,
-    and the plan so far is printed and written (the exact method's: its warm start's)."""
-    from truckdrone.benchmarks.data import sample_root
-
-    name = f"Set_A1_Cust_{n}_1.txt"
-    path = sample_root() / "cheng_drp_a" / name if n == 20 else shared_path("data", "cheng_drp_a", name)
+    """Based drones only (Cheng et al.'s files that neither method proves within minutes; the packaged
+    20-customer file the heuristic proves in a second): the search stops at the signal, not at the
+    600-s limit, and the plan so far is printed and written (the exact method's: its warm start's;
+    the heuristic's, signalled at the second heartbeat (10 s): its first local optimum, or the exact
+    method's plan on its complete pool)."""
+    path = shared_path("data", "cheng_drp_a", f"Set_A1_Cust_{n}_1.txt")
     code, stdout, stderr, out = solve_and_signal(tmp_path, n, signal.SIGINT, problem=path,
                                                  options=("--problem", "multitrip", "--method", method,
                                                           "--objective", "travel"),
-                                                 trigger="searching")
+                                                 trigger="searching", lines=2 if method == "heuristic" else 1)
     assert code == 130, stderr
     doc = json.loads(stdout)
     assert doc["status"] == "interrupted" and doc["feasible"] is True
