@@ -424,3 +424,28 @@ def test_heuristic_hands_a_complete_pool_to_the_exact_method(monkeypatch):
     assert len(pools) == 1 and pools[0] is not None and pools[0].complete
     assert exact.status == heuristic.status == "optimal"
     assert heuristic.evaluation.objectives["travel"] == pytest.approx(exact.evaluation.objectives["travel"], abs=0.01)
+
+
+@pytest.mark.parametrize("threshold, ignored", [(0, True), (10**9, False)])
+def test_large_joint_models_run_without_the_fixed_worker(monkeypatch, threshold, ignored):
+    """CP-SAT's ``fixed`` worker ignores the time limit on joint models of many trips; above
+    ``FIXED_SEARCH_MAX_TRIPS`` trips it is left out, below it kept; the joint model still proves its optimum."""
+    from ortools.sat.python import cp_model
+
+    from truckdrone.routing.multitrip import setpartition
+    from truckdrone.routing.multitrip.pool import enumerate_trips
+
+    seen = []
+
+    class Recording(cp_model.CpSolver):
+        def solve(self, model, callback=None):
+            seen.append(list(self.parameters.ignore_subsolvers))
+            return super().solve(model, callback)
+
+    problem = _cheng_sample(2, ("travel",))
+    pool = enumerate_trips(problem)
+    monkeypatch.setattr(setpartition, "FIXED_SEARCH_MAX_TRIPS", threshold)
+    monkeypatch.setattr(setpartition.cp_model, "CpSolver", Recording)
+    result = setpartition.solve_pool(problem, pool, time_limit_s=20, decompose=False)
+    assert result.optimal and seen
+    assert all(("fixed" in s) == ignored for s in seen)
