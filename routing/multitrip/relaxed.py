@@ -19,6 +19,7 @@ from ortools.constraint_solver import pywrapcp, routing_enums_pb2
 
 from truckdrone.energy.models.fixed import FixedRange, FixedTime, Unlimited
 from truckdrone.routing.multitrip.problem import DroneClass, MultiTripProblem
+from truckdrone.routing.stop import StoppingCriterion, stopped
 
 TIME_UNIT = 10.0
 """Routing time units per second (0.1 s)."""
@@ -43,11 +44,13 @@ def range_limit_m(problem: MultiTripProblem, cls: DroneClass) -> float:
 
 
 def relaxed_routes(problem: MultiTripProblem, customers, time_limit_s: float = 10.0,
-                   trips_per_drone: int | None = None, guided: bool = True) -> list[tuple[int, int, tuple[int, ...]]]:
+                   trips_per_drone: int | None = None, guided: bool = True,
+                   stop: StoppingCriterion | None = None) -> list[tuple[int, int, tuple[int, ...]]]:
     """Trips of the energy-relaxed routing model as (drone, slot, customers); empty if none found.
 
     ``guided``: guided local search until ``time_limit_s`` [s]; otherwise the first local optimum
-    (sooner, within the same limit).
+    (sooner, within the same limit).  ``stop``: the search also ends at the first solution it
+    finds once ``stop`` has no time left (e.g. an interrupt).
     """
     customers = [int(c) for c in customers]
     if not customers:
@@ -109,6 +112,8 @@ def relaxed_routes(problem: MultiTripProblem, customers, time_limit_s: float = 1
     params.local_search_metaheuristic = (routing_enums_pb2.LocalSearchMetaheuristic.GUIDED_LOCAL_SEARCH if guided
                                          else routing_enums_pb2.LocalSearchMetaheuristic.GREEDY_DESCENT)
     params.time_limit.FromMilliseconds(max(100, int(time_limit_s * 1000)))
+    if stop is not None:
+        routing.AddAtSolutionCallback(lambda: solver.FinishCurrentSearch() if stopped(stop) else None)
     solution = routing.SolveWithParameters(params)
     if solution is None:
         return []

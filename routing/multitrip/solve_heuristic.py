@@ -264,7 +264,7 @@ def solve_heuristic(problem: MultiTripProblem, servable: list[int], time_limit_s
         search.set_state([])
         return search.plan, search, trace
     routes = relaxed_routes(problem, servable, time_limit_s=min(START_SHARE * time_limit_s, START_MAX_S),
-                            guided=descents is None and not every_trip and not stopped(stop))
+                            guided=descents is None and not every_trip and not stopped(stop), stop=stop)
     search.set_state(search.repair(routes))
     best = search.plan
     best_trips = list(search.trips)

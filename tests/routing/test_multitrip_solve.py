@@ -449,3 +449,25 @@ def test_large_joint_models_run_without_the_fixed_worker(monkeypatch, threshold,
     result = setpartition.solve_pool(problem, pool, time_limit_s=20, decompose=False)
     assert result.optimal and seen
     assert all(("fixed" in s) == ignored for s in seen)
+
+
+def test_the_relaxed_start_ends_at_the_solution_after_a_stop():
+    """OR-Tools' guided search of the energy-relaxed start ends at the first solution found once
+    ``stop`` has no time left, not at its time limit (60 s here)."""
+    from truckdrone.routing.multitrip.relaxed import relaxed_routes
+    from truckdrone.routing.stop import StoppingCriterion
+
+    class AfterCalls(StoppingCriterion):
+        def __init__(self, calls: int):
+            self.left, self.calls = calls, 0
+
+        def remaining_s(self) -> float:
+            self.calls += 1
+            return math.inf if self.calls <= self.left else 0.0
+
+    problem = _cheng_sample(2, ("travel",))
+    stop = AfterCalls(3)
+    routes = relaxed_routes(problem, list(problem.customers), time_limit_s=60, guided=True, stop=stop)
+    assert stop.calls == 4                 # one call per solution: the fourth ended the search
+    served = [c for _, _, seq in routes for c in seq]         # an early solution may leave customers out
+    assert served and len(served) == len(set(served)) <= problem.n_customers
