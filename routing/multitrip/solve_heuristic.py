@@ -289,8 +289,8 @@ def solve_heuristic(problem: MultiTripProblem, servable: list[int], time_limit_s
         if repairs:                           # an unschedulable choice of the last recombination
             search.set_state(repairs.pop(0))
         elif stall % RECOMBINE_EVERY == 0 and len(search.pool) > len(best_trips):
-            result = solve_pool(problem, search.pool, min(max(1.0, RECOMBINE_SHARE * left), left), seed=seed, hint=best.trips,
-                                stop=stop)
+            result = solve_pool(problem, search.pool, min(max(1.0, RECOMBINE_SHARE * left), left), seed=seed,
+                                hint=best.trips, stop=stop)
             if result.trips is not None:
                 chosen = _planned(search, result.trips)
                 plan = _plan_of(problem, result.trips, chosen)
